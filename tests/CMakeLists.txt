@@ -1,0 +1,41 @@
+# Tests mirror the library headers one to one (tests/meshio/test_load_mesh.cpp for
+# meshio/load_mesh.h, ...). Real scans are read from ../shared/scans, never copied.
+set(ROCKCLUMP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder beside the checkout")
+include(GoogleTest)
+
+function(rockclump_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main meshio shapefit nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE
+    ROCKCLUMP_SHARED_DIR="${ROCKCLUMP_SHARED_DIR}"
+    ROCKCLUMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ROCKCLUMP_EXE="$<TARGET_FILE:rockclump>")
+  add_dependencies(${name} rockclump)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+rockclump_test(test_meshio
+  meshio/test_mass_properties.cpp
+  meshio/test_load_mesh.cpp
+  meshio/test_check_mesh.cpp
+  meshio/test_weld_vertices.cpp
+  meshio/test_repair_mesh.cpp
+  meshio/test_decimate_mesh.cpp
+  meshio/test_oriented_bounding_box.cpp
+  meshio/test_make_rock.cpp
+  meshio/test_real_scans.cpp)
+rockclump_test(test_shapefit
+  shapefit/test_shape_class.cpp
+  shapefit/test_shape_descriptors.cpp
+  shapefit/test_default_rock_set.cpp)
+rockclump_test(test_tools
+  tools/test_inspect_cli.cpp)
+rockclump_test(test_layering test_layering.cpp)
+
+# The fuzz target is built in its own clang build (ROCKCLUMP_FUZZ=ON), see tools/bootstrap.
+if(ROCKCLUMP_FUZZ)
+  add_executable(fuzz_load_mesh fuzz/fuzz_load_mesh.cpp)
+  target_link_libraries(fuzz_load_mesh PRIVATE meshio)
+  target_link_options(fuzz_load_mesh PRIVATE -fsanitize=fuzzer)
+endif()

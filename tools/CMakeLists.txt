@@ -1,0 +1,7 @@
+# tools: the rockclump CLI. Parses, calls the libraries, prints.
+add_executable(rockclump
+  src/main.cpp
+  src/cmd_inspect.cpp
+  src/cmd_make_rocks.cpp)
+target_include_directories(rockclump PRIVATE src)
+target_link_libraries(rockclump PRIVATE meshio shapefit nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -1,0 +1,13 @@
+// Each subcommand registers itself on the CLI11 app and returns a runner.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace rockclump_cli {
+
+using Runner = std::function<int()>;
+
+Runner add_inspect(CLI::App& app);
+Runner add_make_rocks(CLI::App& app);
+
+}  // namespace rockclump_cli

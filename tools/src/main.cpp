@@ -1,0 +1,38 @@
+// rockclump: laser-scanned rock meshes to multi-sphere clumps and DEM bulk tests.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <map>
+
+#include "cli_common.h"
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rockclump: scanned rocks to multi-sphere clumps, DEM bulk tests and calibration"};
+  app.require_subcommand(1);
+  std::map<CLI::App*, rockclump_cli::Runner> runners;
+  auto reg = [&](rockclump_cli::Runner (*add)(CLI::App&)) {
+    const size_t before = app.get_subcommands({}).size();
+    rockclump_cli::Runner r = add(app);
+    auto subs = app.get_subcommands({});
+    if (subs.size() > before) runners[subs.back()] = r;
+  };
+  reg(rockclump_cli::add_inspect);
+  reg(rockclump_cli::add_make_rocks);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : rockclump_cli::kExitBadInput;
+  }
+  for (auto& [sub, run] : runners)
+    if (sub->parsed()) {
+      try {
+        return run();
+      } catch (const std::exception& e) {
+        std::cerr << "error: " << sub->get_name() << ": " << e.what() << "\n";
+        return rockclump_cli::kExitBadInput;
+      }
+    }
+  return rockclump_cli::kExitBadInput;
+}
