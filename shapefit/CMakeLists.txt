@@ -1,8 +1,26 @@
 # shapefit: descriptors, classes, clump fits and their volumes and mass models.
 # Includes meshio and clumplib only.
-add_library(shapefit
+find_package(OpenVDB REQUIRED)
+# Debian's libnlopt-cxx-dev installs its own NLoptConfig beside the C one: take the C++ build.
+find_package(NLopt REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+if(TARGET NLopt::nlopt_cxx)
+  set(ROCKCLUMP_NLOPT NLopt::nlopt_cxx)
+else()
+  set(ROCKCLUMP_NLOPT NLopt::nlopt)
+endif()
+add_library(shapefit STATIC
   src/shape_class.cpp
   src/shape_descriptors.cpp
-  src/default_rock_set.cpp)
+  src/default_rock_set.cpp
+  src/body_frame.cpp
+  src/surface_objective.cpp
+  src/init_spheres.cpp
+  src/optimise_spheres.cpp
+  src/clump_metrics.cpp
+  src/clump_mass_models.cpp
+  src/fit_clump.cpp
+  src/mesh_distance.cpp
+  src/union_mesh.cpp
+  src/vdb.cpp)
 target_include_directories(shapefit PUBLIC include PRIVATE src)
-target_link_libraries(shapefit PUBLIC meshio Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_link_libraries(shapefit PUBLIC meshio clumplib Eigen3::Eigen PRIVATE CGAL::CGAL OpenVDB::openvdb ${ROCKCLUMP_NLOPT} TBB::tbb)
