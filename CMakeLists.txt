@@ -31,10 +31,14 @@ find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+# OpenVDB ships its CMake module in a folder of its own.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
 
+add_subdirectory(clumplib)
 add_subdirectory(meshio)
 add_subdirectory(shapefit)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 if(ROCKCLUMP_TESTS)
   enable_testing()

@@ -1,5 +1,5 @@
 # meshio: scan files to checked, repaired, measured triangle meshes. Includes no project code.
-add_library(meshio
+add_library(meshio STATIC
   src/units.cpp
   src/weld_vertices.cpp
   src/load_mesh.cpp

@@ -6,7 +6,7 @@ include(GoogleTest)
 function(rockclump_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main meshio shapefit nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main meshio shapefit clumplib nlohmann_json::nlohmann_json TBB::tbb)
   target_compile_definitions(${name} PRIVATE
     ROCKCLUMP_SHARED_DIR="${ROCKCLUMP_SHARED_DIR}"
     ROCKCLUMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -28,9 +28,18 @@ rockclump_test(test_meshio
 rockclump_test(test_shapefit
   shapefit/test_shape_class.cpp
   shapefit/test_shape_descriptors.cpp
-  shapefit/test_default_rock_set.cpp)
+  shapefit/test_default_rock_set.cpp
+  shapefit/test_union_mesh.cpp
+  shapefit/test_surface_objective.cpp
+  shapefit/test_fit_clump.cpp
+  shapefit/test_clump_mass_models.cpp
+  shapefit/test_real_scan_fits.cpp)
+rockclump_test(test_clumplib
+  clumplib/test_sphere_sum_mass.cpp
+  clumplib/test_atomic_write.cpp)
 rockclump_test(test_tools
-  tools/test_inspect_cli.cpp)
+  tools/test_inspect_cli.cpp
+  tools/test_fit_cli.cpp)
 rockclump_test(test_layering test_layering.cpp)
 
 # The fuzz target is built in its own clang build (ROCKCLUMP_FUZZ=ON), see tools/bootstrap.

@@ -1,0 +1,5 @@
+# Benchmarks: built with the project, never run by the tests. Each prints its figures beside the
+# reference's or the reference engine's.
+add_executable(bench_fit bench_fit.cpp)
+target_link_libraries(bench_fit PRIVATE meshio shapefit clumplib TBB::tbb)
+target_compile_definitions(bench_fit PRIVATE ROCKCLUMP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
