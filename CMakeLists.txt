@@ -37,6 +37,7 @@ list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenV
 add_subdirectory(clumplib)
 add_subdirectory(meshio)
 add_subdirectory(shapefit)
+add_subdirectory(dem)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

@@ -6,7 +6,7 @@ include(GoogleTest)
 function(rockclump_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main meshio shapefit clumplib nlohmann_json::nlohmann_json TBB::tbb)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main meshio shapefit clumplib dem nlohmann_json::nlohmann_json TBB::tbb)
   target_compile_definitions(${name} PRIVATE
     ROCKCLUMP_SHARED_DIR="${ROCKCLUMP_SHARED_DIR}"
     ROCKCLUMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -40,6 +40,12 @@ rockclump_test(test_clumplib
 rockclump_test(test_tools
   tools/test_inspect_cli.cpp
   tools/test_fit_cli.cpp)
+rockclump_test(test_dem
+  dem/test_normal_impact.cpp
+  dem/test_sliding_and_rolling.cpp
+  dem/test_rigid_rotation.cpp
+  dem/test_settled_column.cpp
+  dem/test_solver_errors.cpp)
 rockclump_test(test_layering test_layering.cpp)
 
 # The fuzz target is built in its own clang build (ROCKCLUMP_FUZZ=ON), see tools/bootstrap.

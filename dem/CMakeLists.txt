@@ -1,0 +1,14 @@
+# dem: the rigid-clump DEM. Includes clumplib only (plus Eigen and TBB): walls come in as plain
+# triangles, never as CGAL, assimp or OpenVDB types.
+add_library(dem STATIC
+  src/params.cpp
+  src/world.cpp
+  src/sphere_body.cpp
+  src/contact/registry.cpp
+  src/contact/contact_law.cpp
+  src/contact/normal.cpp
+  src/contact/damping.cpp
+  src/contact/tangential.cpp
+  src/contact/rolling.cpp)
+target_include_directories(dem PUBLIC include PRIVATE src)
+target_link_libraries(dem PUBLIC clumplib Eigen3::Eigen PRIVATE TBB::tbb)

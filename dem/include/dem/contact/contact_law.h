@@ -1,0 +1,102 @@
+// A contact law is four slots (after LAMMPS GRANULAR): normal, damping, tangential, rolling, each
+// filled by name from one registry table (contact/registry.cpp), each slot with a `none` model.
+// Every sub-model is a pure function of the contact geometry, its coefficients and its history,
+// and declares its coefficients and history size; the combination is built and checked once.
+#pragma once
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "dem/params.h"
+
+namespace dem {
+
+// The geometry of one contact, seen from body i (the other body is j, or a wall).
+struct ContactInput {
+  double overlap_m = 0;     // > 0 in contact
+  double radius_eff_m = 0;  // R* = r_i r_j / (r_i + r_j); r_i against a wall
+  double mass_eff_kg = 0;   // m* = m_i m_j / (m_i + m_j); m_i against a wall
+  Eigen::Vector3d normal;   // unit, from i towards j
+  Eigen::Vector3d v_rel;    // velocity of i's surface point minus j's at the contact
+  Eigen::Vector3d w_rel;    // angular velocity of i minus j (rolling)
+  double friction = 0;      // Coulomb coefficient of this pair (particle or wall)
+  double dt_s = 0;
+};
+
+enum class Slot { normal, damping, tangential, rolling };
+
+struct NormalOut {
+  double force_N = 0;        // elastic repulsion, >= 0
+  double stiffness_N_m = 0;  // dF/d(overlap), for the dashpots and the time step
+};
+using NormalFn = NormalOut (*)(const ContactInput&, const double* coef);
+// Returns the normal dashpot force (positive when i and j approach).
+using DampingFn = double (*)(const ContactInput&, const NormalOut&, double approach_speed_m_s,
+                             const double* coef);
+// Tangential force on i; history holds its state (e.g. the shear spring's displacement).
+using TangentialFn = Eigen::Vector3d (*)(const ContactInput&, const NormalOut&,
+                                         double normal_force_N, const double* coef,
+                                         double* history);
+// Rolling resistance torque on i.
+using RollingFn = Eigen::Vector3d (*)(const ContactInput&, const NormalOut&, double normal_force_N,
+                                      const double* coef, double* history);
+
+struct CoefficientSpec {
+  const char* key;  // e.g. "kn_N_m"
+  double fallback;  // used when absent, unless required
+  bool required;
+  bool positive;  // must be > 0 (else >= 0)
+};
+
+// One registry row: a sub-model for one slot.
+struct SubModel {
+  Slot slot;
+  const char* name;
+  std::vector<CoefficientSpec> coefficients;
+  int history_size;
+  NormalFn normal = nullptr;
+  DampingFn damping = nullptr;
+  TangentialFn tangential = nullptr;
+  RollingFn rolling = nullptr;
+  bool no_tension = false;  // damping: the total normal force is clamped at zero
+  const char* summary = "";
+};
+
+const std::vector<SubModel>& contact_registry();
+
+// The resolved law: a sub-model per slot with its coefficient values.
+class ContactLaw {
+ public:
+  // Reads the slots and their coefficients from `contact` (keys "normal", "damping", "tangential",
+  // "rolling": a model name, with coefficients beside it, or {"model": name, coefficients}).
+  // Defaults: normal "linear"; damping "viscous" when damping_ratio is given, else "none";
+  // tangential "mindlin" for "hertz_mindlin", else "linear_history" when ks_N_m or a friction
+  // is given, else "none"; rolling "none". Throws DemError naming the key for an unknown model,
+  // a missing or out-of-range coefficient, or a combination that cannot work.
+  static ContactLaw from_params(const Params& contact);
+
+  struct Result {
+    Eigen::Vector3d force_N = Eigen::Vector3d::Zero();    // on i
+    Eigen::Vector3d torque_Nm = Eigen::Vector3d::Zero();  // rolling torque on i (about its centre)
+    double normal_force_N = 0;
+    double stiffness_N_m = 0;
+  };
+  // friction_override >= 0 replaces the particle friction (walls have their own).
+  Result evaluate(const ContactInput& in, double* history) const;
+
+  int history_size() const { return history_size_; }
+  const std::string& name(Slot s) const { return names_[static_cast<int>(s)]; }
+  double particle_friction() const { return friction_; }
+  // The largest stiffness the law can reach at a given overlap scale (for the time step).
+  double stiffness_estimate_N_m(double radius_eff_m, double overlap_m) const;
+
+ private:
+  const SubModel* models_[4] = {nullptr, nullptr, nullptr, nullptr};
+  std::vector<double> coef_[4];
+  int offset_[4] = {0, 0, 0, 0};
+  int history_size_ = 0;
+  std::string names_[4];
+  double friction_ = 0;
+};
+
+}  // namespace dem

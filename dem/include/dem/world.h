@@ -1,0 +1,162 @@
+// A rigid-clump DEM world: bodies made of spheres, walls with prescribed motion, one contact law.
+#pragma once
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "clumplib/Clump.h"
+#include "dem/contact/contact_law.h"
+
+namespace dem {
+
+// A body as handed in: spheres and mass model in its own frame, placed in the world.
+struct BodySpec {
+  std::vector<clumplib::Sphere> spheres;  // own frame, m
+  clumplib::MassModel mass;               // own frame: mass, centre of mass, inertia about it
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // where the own frame's origin goes
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  // of the centre of mass
+  Eigen::Vector3d angular_velocity_rad_s = Eigen::Vector3d::Zero();
+  bool fixed = false;  // moves with its given velocities, no forces act (glued particles)
+};
+
+// The body as integrated: centre of mass, principal frame, angular momentum.
+struct Body {
+  double mass_kg = 0;
+  Eigen::Vector3d principal_moments_kgm2 = Eigen::Vector3d::Ones();
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();  // centre of mass, world
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // principal frame -> world
+  Eigen::Vector3d L = Eigen::Vector3d::Zero();            // angular momentum, world
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
+  // Own frame of the spec relative to the principal frame, to report the user's orientation and
+  // frame origin: own = principal * q_own, origin offset in principal coordinates.
+  Eigen::Quaterniond q_own = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d own_origin_principal = Eigen::Vector3d::Zero();
+  int first_sphere = 0, sphere_count = 0;
+  double bounding_radius_m = 0;  // from the centre of mass to the farthest sphere surface
+  bool fixed = false;
+  Eigen::Vector3d fixed_omega = Eigen::Vector3d::Zero();
+
+  Eigen::Vector3d omega() const;  // world angular velocity from L
+  double kinetic_energy_J() const;
+};
+
+struct WallMotion {
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity_rad_s = Eigen::Vector3d::Zero();  // about `centre_m`
+  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();                // at time 0
+};
+
+struct Wall {
+  enum class Kind { plane, triangles, cylinder };
+  Kind kind = Kind::plane;
+  std::string name;
+  // plane: a point and the unit normal towards the particles' side (infinite, one-sided).
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
+  // triangles (polygons, boxes, hopper meshes): two-sided, in the pose at time 0.
+  std::vector<std::array<Eigen::Vector3d, 3>> triangles;
+  // cylinder: inner surface, axis through point_m along `normal`, radius, axial extent.
+  double radius_m = 0, axial_min_m = -std::numeric_limits<double>::infinity(),
+         axial_max_m = std::numeric_limits<double>::infinity();
+  double friction = 0;
+  WallMotion motion;
+  double start_s = 0, end_s = std::numeric_limits<double>::infinity();  // present in [start, end)
+  // Filled by the world: the force the particles exert on the wall this step.
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
+};
+
+struct WorldSettings {
+  Eigen::Vector3d gravity_m_s2 = Eigen::Vector3d(0, 0, -9.81);
+  double time_step_s = 0;  // 0: safety * critical
+  double safety_factor = 0.2;
+  double skin_m = 0;                  // 0: 0.2 x the largest sphere radius
+  double max_overlap_fraction = 0.5;  // blow-up detector: overlap / radius
+};
+
+class World {
+ public:
+  World(ContactLaw law, WorldSettings settings);
+
+  int add_body(const BodySpec& spec);  // returns the body index
+  int add_wall(const Wall& wall);
+  // Validates (time step against the critical one) and computes the first forces. Throws
+  // DemError when the step is above critical.
+  void start();
+  void step();
+  void run_until(double t_s);
+
+  double time_s() const { return time_; }
+  double dt_s() const { return dt_; }
+  double critical_time_step_s() const;
+  int64_t steps() const { return steps_; }
+  const std::vector<Body>& bodies() const { return bodies_; }
+  std::vector<Body>& bodies() { return bodies_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  std::vector<Wall>& walls() { return walls_; }
+  size_t sphere_count() const { return sphere_body_.size(); }
+  // World position of sphere k and its radius.
+  Eigen::Vector3d sphere_position(size_t k) const { return pos_[k]; }
+  double sphere_radius(size_t k) const { return radius_[k]; }
+  int sphere_body(size_t k) const { return sphere_body_[k]; }
+  // Position and orientation of a body's own frame (as given in its spec).
+  Eigen::Vector3d own_origin(int b) const;
+  Eigen::Quaterniond own_orientation(int b) const;
+  double kinetic_energy_J() const;
+  size_t contact_count() const { return contacts_this_step_; }
+  // Removes a body (its spheres no longer interact); indices of other bodies are kept.
+  void remove_body(int b);
+  bool body_active(int b) const { return active_[b]; }
+
+  // Whole state, for checkpoints: bodies, walls' forces, time, step count and contact history.
+  struct State;
+  State save_state() const;
+  void load_state(const State& s);
+
+ private:
+  struct Pair {
+    int i, j;  // spheres, i < j, different bodies
+    std::vector<double> history;
+    bool touching = false;
+  };
+  void update_sphere_positions();
+  bool needs_rebuild() const;
+  void rebuild_neighbours();
+  void compute_forces();
+  void add_wall_contacts();
+  Eigen::Vector3d wall_point_velocity(const Wall& w, const Eigen::Vector3d& x) const;
+  void wall_pose(const Wall& w, Eigen::Matrix3d& R, Eigen::Vector3d& t) const;
+
+  ContactLaw law_;
+  WorldSettings settings_;
+  std::vector<Body> bodies_;
+  std::vector<char> active_;
+  std::vector<Wall> walls_;
+  std::vector<Eigen::Vector3d> local_;  // sphere centre in its body's principal frame
+  std::vector<double> radius_;
+  std::vector<int> sphere_body_;
+  std::vector<Eigen::Vector3d> pos_, pos_at_build_;
+  std::vector<Pair> pairs_;
+  std::unordered_map<uint64_t, std::vector<double>> wall_history_;  // (sphere, wall, feature)
+  double time_ = 0, dt_ = 0, skin_ = 0, wall_shift_at_build_ = 0;
+  double time_at_build_ = 0;
+  int64_t steps_ = 0;
+  size_t contacts_this_step_ = 0;
+  bool started_ = false;
+};
+
+struct World::State {
+  std::vector<Body> bodies;
+  std::vector<char> active;
+  std::vector<std::pair<std::array<int, 2>, std::vector<double>>> pair_history;
+  std::vector<std::pair<uint64_t, std::vector<double>>> wall_history;
+  double time_s = 0;
+  int64_t steps = 0;
+};
+
+}  // namespace dem

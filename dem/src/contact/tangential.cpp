@@ -1,0 +1,52 @@
+#include <cmath>
+
+#include "models.h"
+
+namespace dem::contact {
+
+Eigen::Vector3d tangential_none(const ContactInput&, const NormalOut&, double, const double*,
+                                double*) {
+  return Eigen::Vector3d::Zero();
+}
+
+Eigen::Vector3d shear_spring(const ContactInput& in, double ks, double beta_s, double fn,
+                             double* h) {
+  Eigen::Map<Eigen::Vector3d> xi(h);
+  // Turn the stored displacement into the current tangent plane, keeping its length (the
+  // contact plane rotates with the bodies; LIGGGHTS and LAMMPS do the same).
+  const double len = xi.norm();
+  xi -= xi.dot(in.normal) * in.normal;
+  const double len2 = xi.norm();
+  if (len2 > 0) xi *= len / len2;
+  const Eigen::Vector3d vt = in.v_rel - in.v_rel.dot(in.normal) * in.normal;
+  xi += vt * in.dt_s;
+  const double ct = 2.0 * beta_s * std::sqrt(in.mass_eff_kg * ks);
+  Eigen::Vector3d ft = -ks * xi - ct * vt;
+  const double limit = in.friction * std::max(fn, 0.0);
+  const double f = ft.norm();
+  if (f > limit) {
+    // Sliding: the force sits on the Coulomb limit and the spring holds what that force needs.
+    ft *= f > 0 ? limit / f : 0.0;
+    xi = -ft / ks;
+  }
+  return ft;
+}
+
+// Linear shear spring with history (PFC3D): ks on the accumulated tangential displacement, a
+// shear dashpot of ratio shear_damping_ratio (by default the contact's damping_ratio), Coulomb.
+Eigen::Vector3d tangential_linear(const ContactInput& in, const NormalOut&, double fn,
+                                  const double* c, double* h) {
+  return shear_spring(in, c[0], c[1], fn, h);
+}
+
+// Mindlin (1949) no-slip tangential stiffness kt = 8 G* sqrt(R* d), G = E / (2 (1 + nu)),
+// G* = G / (2 (2 - nu)) for one material; Coulomb limit.
+Eigen::Vector3d tangential_mindlin(const ContactInput& in, const NormalOut&, double fn,
+                                   const double* c, double* h) {
+  const double G = c[0] / (2.0 * (1.0 + c[1]));
+  const double G_star = G / (2.0 * (2.0 - c[1]));
+  const double kt = 8.0 * G_star * std::sqrt(in.radius_eff_m * in.overlap_m);
+  return shear_spring(in, kt, c[2], fn, h);
+}
+
+}  // namespace dem::contact

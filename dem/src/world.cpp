@@ -1,0 +1,575 @@
+#include "dem/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "dem/dem_error.h"
+
+namespace dem {
+namespace {
+
+// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
+// feature: 0 inside the face, 1 on an edge, 2 at a vertex.
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                                    int& feature) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  feature = 2;
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  feature = 1;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  feature = 2;
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  feature = 1;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  feature = 0;
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+uint64_t pair_key(int i, int j) {
+  return (static_cast<uint64_t>(i) << 32) | static_cast<uint32_t>(j);
+}
+uint64_t wall_key(int sphere, int wall, int feature) {
+  return (static_cast<uint64_t>(sphere) << 32) | (static_cast<uint64_t>(wall & 0xFFF) << 20) |
+         static_cast<uint64_t>(feature & 0xFFFFF);
+}
+
+// One rotation of the symplectic splitting for the free rigid body (Dullweber, Leimkuhler &
+// McLachlan 1997, J. Chem. Phys. 107, 5840): turn about principal axis k for time tau.
+void rotate_about(Body& b, Eigen::Vector3d& Lb, int k, double tau) {
+  const double phi = tau * Lb[k] / b.principal_moments_kgm2[k];
+  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k);
+  b.q = b.q * Eigen::Quaterniond(Eigen::AngleAxisd(phi, axis));
+  Lb = Eigen::AngleAxisd(-phi, axis) * Lb;
+}
+
+}  // namespace
+
+Eigen::Vector3d Body::omega() const {
+  if (fixed) return fixed_omega;
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  const Eigen::Vector3d Lb = R.transpose() * L;
+  return R * Lb.cwiseQuotient(principal_moments_kgm2);
+}
+
+double Body::kinetic_energy_J() const {
+  if (fixed) return 0;
+  const Eigen::Vector3d Lb = q.toRotationMatrix().transpose() * L;
+  return 0.5 * mass_kg * v.squaredNorm() +
+         0.5 * Lb.cwiseProduct(Lb).cwiseQuotient(principal_moments_kgm2).sum();
+}
+
+World::World(ContactLaw law, WorldSettings settings) : law_(std::move(law)), settings_(settings) {}
+
+int World::add_body(const BodySpec& s) {
+  if (s.spheres.empty()) throw DemError("a body needs at least one sphere", "check the body");
+  if (!(s.mass.mass_kg > 0) || !std::isfinite(s.mass.mass_kg))
+    throw DemError("a body's mass must be positive", "check its density and spheres");
+  Body b;
+  b.mass_kg = s.mass.mass_kg;
+  // Principal frame of the mass model's inertia about its centre of mass.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(
+      0.5 * (s.mass.inertia_kgm2 + s.mass.inertia_kgm2.transpose()));
+  Eigen::Matrix3d A = es.eigenvectors();
+  if (A.determinant() < 0) A.col(2) *= -1;
+  b.principal_moments_kgm2 = es.eigenvalues().cwiseMax(1e-30);
+  const Eigen::Quaterniond qA(A);  // principal -> own
+  b.q = (s.orientation * qA).normalized();
+  b.q_own = qA.conjugate();  // own -> principal
+  b.own_origin_principal = -(A.transpose() * s.mass.centre_of_mass_m);
+  b.x = s.position_m + s.orientation * s.mass.centre_of_mass_m;
+  b.v = s.velocity_m_s;
+  b.fixed = s.fixed;
+  b.fixed_omega = s.angular_velocity_rad_s;
+  const Eigen::Matrix3d R = b.q.toRotationMatrix();
+  b.L = R * b.principal_moments_kgm2.cwiseProduct(R.transpose() * s.angular_velocity_rad_s);
+  b.first_sphere = static_cast<int>(local_.size());
+  b.sphere_count = static_cast<int>(s.spheres.size());
+  const int index = static_cast<int>(bodies_.size());
+  for (const auto& sp : s.spheres) {
+    if (!(sp.radius_m > 0))
+      throw DemError("a sphere's radius must be positive", "check the body's spheres");
+    const Eigen::Vector3d loc = A.transpose() * (sp.centre_m - s.mass.centre_of_mass_m);
+    local_.push_back(loc);
+    radius_.push_back(sp.radius_m);
+    sphere_body_.push_back(index);
+    b.bounding_radius_m = std::max(b.bounding_radius_m, loc.norm() + sp.radius_m);
+  }
+  bodies_.push_back(b);
+  active_.push_back(1);
+  pos_.resize(local_.size());
+  started_ = false;
+  return index;
+}
+
+int World::add_wall(const Wall& w) {
+  Wall c = w;
+  if (c.kind != Wall::Kind::triangles) {
+    if (!(c.normal.norm() > 0))
+      throw DemError("a wall's normal or axis must not be zero", "e.g. [0, 0, 1]");
+    c.normal.normalize();
+  }
+  if (c.kind == Wall::Kind::cylinder && !(c.radius_m > 0))
+    throw DemError("a cylinder's radius must be positive", "");
+  if (c.friction < 0) throw DemError("wall friction must not be negative", "use 0 to 2");
+  walls_.push_back(c);
+  return static_cast<int>(walls_.size()) - 1;
+}
+
+void World::remove_body(int b) {
+  active_[b] = 0;
+  rebuild_neighbours();
+}
+
+Eigen::Vector3d World::own_origin(int b) const {
+  return bodies_[b].x + bodies_[b].q * bodies_[b].own_origin_principal;
+}
+Eigen::Quaterniond World::own_orientation(int b) const {
+  return (bodies_[b].q * bodies_[b].q_own).normalized();
+}
+
+double World::critical_time_step_s() const {
+  double dt = INFINITY;
+  double rmin = INFINITY;
+  for (double r : radius_) rmin = std::min(rmin, r);
+  if (!std::isfinite(rmin)) return 0;
+  // The stiffest contact a sphere meets: at an overlap of 1 % of the smallest radius.
+  const double k = law_.stiffness_estimate_N_m(rmin / 2, 0.01 * rmin);
+  if (!(k > 0)) return INFINITY;
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    const Body& b = bodies_[i];
+    if (b.fixed || !active_[i]) continue;
+    // Rotation makes a clump lighter at its rim: m_eff = min(m, I_min / r_bound^2).
+    const double m_eff =
+        std::min(b.mass_kg, b.principal_moments_kgm2.minCoeff() /
+                                std::max(b.bounding_radius_m * b.bounding_radius_m, 1e-30));
+    dt = std::min(dt, std::sqrt(m_eff / k));
+  }
+  return dt;
+}
+
+void World::start() {
+  const double crit = critical_time_step_s();
+  if (settings_.time_step_s > 0) {
+    if (std::isfinite(crit) && settings_.time_step_s > crit) {
+      std::ostringstream m;
+      m << "time step " << settings_.time_step_s
+        << " s is above the critical step sqrt(m/k) = " << crit << " s";
+      throw DemError(m.str(), "use a smaller time_step_s, or leave it out to get " +
+                                  std::to_string(settings_.safety_factor) + " x critical");
+    }
+    dt_ = settings_.time_step_s;
+  } else {
+    dt_ = std::isfinite(crit) ? settings_.safety_factor * crit : 1e-5;
+  }
+  double rmax = 0;
+  for (double r : radius_) rmax = std::max(rmax, r);
+  skin_ = settings_.skin_m > 0 ? settings_.skin_m : 0.2 * rmax;
+  update_sphere_positions();
+  rebuild_neighbours();
+  compute_forces();
+  started_ = true;
+}
+
+void World::wall_pose(const Wall& w, Eigen::Matrix3d& R, Eigen::Vector3d& t) const {
+  const double ang = w.motion.angular_velocity_rad_s.norm() * time_;
+  R = ang > 0
+          ? Eigen::AngleAxisd(ang, w.motion.angular_velocity_rad_s.normalized()).toRotationMatrix()
+          : Eigen::Matrix3d::Identity();
+  // x(t) = R (x0 - c) + c + v t
+  t = w.motion.centre_m - R * w.motion.centre_m + w.motion.velocity_m_s * time_;
+}
+
+Eigen::Vector3d World::wall_point_velocity(const Wall& w, const Eigen::Vector3d& x) const {
+  const Eigen::Vector3d c = w.motion.centre_m + w.motion.velocity_m_s * time_;
+  return w.motion.velocity_m_s + w.motion.angular_velocity_rad_s.cross(x - c);
+}
+
+void World::update_sphere_positions() {
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    const Body& b = bodies_[i];
+    const Eigen::Matrix3d R = b.q.toRotationMatrix();
+    for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
+      pos_[k] = b.x + R * local_[k];
+  }
+}
+
+bool World::needs_rebuild() const {
+  double worst = 0;
+  for (size_t k = 0; k < pos_.size(); ++k)
+    if (active_[sphere_body_[k]])
+      worst = std::max(worst, (pos_[k] - pos_at_build_[k]).squaredNorm());
+  double wall_travel = 0;
+  for (const Wall& w : walls_)
+    if (w.kind == Wall::Kind::triangles) {
+      double extent = 0;
+      for (const auto& t : w.triangles)
+        for (const auto& p : t) extent = std::max(extent, (p - w.motion.centre_m).norm());
+      wall_travel = std::max(wall_travel, (w.motion.velocity_m_s.norm() +
+                                           w.motion.angular_velocity_rad_s.norm() * extent) *
+                                              (time_ - time_at_build_));
+    }
+  return std::sqrt(worst) + wall_travel > 0.5 * skin_;
+}
+
+void World::rebuild_neighbours() {
+  pos_at_build_ = pos_;
+  time_at_build_ = time_;
+  std::unordered_map<uint64_t, std::vector<double>> keep;
+  for (Pair& p : pairs_)
+    if (p.touching) keep.emplace(pair_key(p.i, p.j), std::move(p.history));
+  pairs_.clear();
+  const size_t n = pos_.size();
+  if (n == 0) return;
+  double rmax = 0;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (size_t k = 0; k < n; ++k) {
+    if (!active_[sphere_body_[k]]) continue;
+    rmax = std::max(rmax, radius_[k]);
+    lo = lo.cwiseMin(pos_[k]);
+    hi = hi.cwiseMax(pos_[k]);
+  }
+  if (!(rmax > 0)) return;
+  // Cell list: cells of 2 r_max + skin, so every pair within reach is in neighbouring cells.
+  double cell = 2 * rmax + skin_;
+  Eigen::Vector3d span = (hi - lo) / cell;
+  while ((span.array() + 1).prod() > 4.0e6) {  // a body far away must not explode the grid
+    cell *= 2;
+    span = (hi - lo) / cell;
+  }
+  const Eigen::Vector3i dims = (span.array().floor().cast<int>() + 1).matrix();
+  auto cell_of = [&](const Eigen::Vector3d& p) {
+    int c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = std::clamp(static_cast<int>(std::floor((p[d] - lo[d]) / cell)), 0, dims[d] - 1);
+    return Eigen::Vector3i(c[0], c[1], c[2]);
+  };
+  const int ncell = dims.prod();
+  std::vector<int> head(ncell + 1, 0), order(n);
+  std::vector<int> cid(n, -1);
+  for (size_t k = 0; k < n; ++k) {
+    if (!active_[sphere_body_[k]]) continue;
+    const Eigen::Vector3i c = cell_of(pos_[k]);
+    cid[k] = c.x() + dims.x() * (c.y() + dims.y() * c.z());
+    ++head[cid[k] + 1];
+  }
+  for (int c = 0; c < ncell; ++c) head[c + 1] += head[c];
+  std::vector<int> fill(head.begin(), head.end() - 1);
+  for (size_t k = 0; k < n; ++k)
+    if (cid[k] >= 0) order[fill[cid[k]]++] = static_cast<int>(k);
+  for (size_t k = 0; k < n; ++k) {
+    if (cid[k] < 0) continue;
+    const Eigen::Vector3i c = cell_of(pos_[k]);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector3i o = c + Eigen::Vector3i(dx, dy, dz);
+          if ((o.array() < 0).any() || (o.array() >= dims.array()).any()) continue;
+          const int oc = o.x() + dims.x() * (o.y() + dims.y() * o.z());
+          for (int s = head[oc]; s < head[oc + 1]; ++s) {
+            const int j = order[s];
+            if (j <= static_cast<int>(k) || sphere_body_[j] == sphere_body_[k]) continue;
+            const double reach = radius_[k] + radius_[j] + skin_;
+            if ((pos_[j] - pos_[k]).squaredNorm() > reach * reach) continue;
+            Pair p{static_cast<int>(k), j, {}, false};
+            auto it = keep.find(pair_key(p.i, p.j));
+            if (it != keep.end()) {
+              p.history = std::move(it->second);
+              p.touching = true;
+            } else {
+              p.history.assign(law_.history_size(), 0.0);
+            }
+            pairs_.push_back(std::move(p));
+          }
+        }
+  }
+  // Deterministic order whatever the cell layout: by (i, j).
+  std::sort(pairs_.begin(), pairs_.end(),
+            [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+}
+
+void World::compute_forces() {
+  contacts_this_step_ = 0;
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    Body& b = bodies_[i];
+    b.force = b.mass_kg * settings_.gravity_m_s2;
+    b.torque.setZero();
+  }
+  for (Wall& w : walls_) w.force_N.setZero();
+  std::vector<Eigen::Vector3d> omega(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) omega[i] = bodies_[i].omega();
+
+  const double max_frac = settings_.max_overlap_fraction;
+  auto check_overlap = [&](double overlap, double r, int body, const std::string& with) {
+    if (overlap > max_frac * r) {
+      std::ostringstream m;
+      m << "overlap of " << 100 * overlap / r << " % of a sphere's radius between body " << body
+        << " and " << with << " at t = " << time_ << " s";
+      throw DemError(
+          m.str(),
+          "the time step is too large for the stiffness, the bodies were created overlapping, "
+          "or a wall moves too fast");
+    }
+  };
+
+  for (Pair& p : pairs_) {
+    const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
+    const double dist = d.norm(), sum = radius_[p.i] + radius_[p.j];
+    if (dist >= sum || dist <= 0) {
+      if (p.touching) std::fill(p.history.begin(), p.history.end(), 0.0);
+      p.touching = false;
+      continue;
+    }
+    const int bi = sphere_body_[p.i], bj = sphere_body_[p.j];
+    Body &A = bodies_[bi], &B = bodies_[bj];
+    ContactInput in;
+    in.overlap_m = sum - dist;
+    check_overlap(in.overlap_m, std::min(radius_[p.i], radius_[p.j]), bi,
+                  "body " + std::to_string(bj));
+    in.normal = d / dist;
+    in.radius_eff_m = radius_[p.i] * radius_[p.j] / sum;
+    const double ma = A.fixed ? INFINITY : A.mass_kg, mb = B.fixed ? INFINITY : B.mass_kg;
+    in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
+    const Eigen::Vector3d pc = pos_[p.i] + in.normal * (radius_[p.i] - 0.5 * in.overlap_m);
+    in.v_rel = (A.v + omega[bi].cross(pc - A.x)) - (B.v + omega[bj].cross(pc - B.x));
+    in.w_rel = omega[bi] - omega[bj];
+    in.friction = law_.particle_friction();
+    in.dt_s = dt_;
+    const ContactLaw::Result r = law_.evaluate(in, p.history.data());
+    p.touching = true;
+    ++contacts_this_step_;
+    A.force += r.force_N;
+    B.force -= r.force_N;
+    A.torque += (pc - A.x).cross(r.force_N) + r.torque_Nm;
+    B.torque -= (pc - B.x).cross(r.force_N) + r.torque_Nm;
+  }
+  add_wall_contacts();
+}
+
+void World::add_wall_contacts() {
+  std::unordered_map<uint64_t, std::vector<double>> next;
+  std::vector<Eigen::Vector3d> omega(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) omega[i] = bodies_[i].omega();
+  struct Hit {
+    Eigen::Vector3d point, normal;  // normal: from the sphere towards the wall
+    double overlap;
+    int feature_id, feature_kind;
+  };
+  std::vector<Hit> hits;
+  for (size_t wi = 0; wi < walls_.size(); ++wi) {
+    Wall& w = walls_[wi];
+    if (time_ < w.start_s || time_ >= w.end_s) continue;
+    Eigen::Matrix3d R;
+    Eigen::Vector3d t;
+    wall_pose(w, R, t);
+    std::vector<std::array<Eigen::Vector3d, 3>> tris;
+    if (w.kind == Wall::Kind::triangles) {
+      tris.reserve(w.triangles.size());
+      for (const auto& tr : w.triangles)
+        tris.push_back({R * tr[0] + t, R * tr[1] + t, R * tr[2] + t});
+    }
+    const Eigen::Vector3d p0 = R * w.point_m + t, n0 = R * w.normal;
+    for (size_t k = 0; k < pos_.size(); ++k) {
+      const int b = sphere_body_[k];
+      if (!active_[b] || bodies_[b].fixed) continue;
+      const Eigen::Vector3d& x = pos_[k];
+      const double r = radius_[k];
+      hits.clear();
+      if (w.kind == Wall::Kind::plane) {
+        const double dist = (x - p0).dot(n0);
+        if (dist < r && dist > -r) hits.push_back({x - dist * n0, -n0, r - dist, 0, 0});
+      } else if (w.kind == Wall::Kind::cylinder) {
+        const Eigen::Vector3d rel = x - p0;
+        const double s = rel.dot(n0);
+        if (s < w.axial_min_m || s > w.axial_max_m) continue;
+        const Eigen::Vector3d rho = rel - s * n0;
+        const double rn = rho.norm();
+        if (rn > 0 && w.radius_m - rn < r) {
+          const Eigen::Vector3d out = rho / rn;
+          hits.push_back({p0 + s * n0 + w.radius_m * out, out, r - (w.radius_m - rn), 0, 0});
+        }
+      } else {
+        for (size_t ti = 0; ti < tris.size(); ++ti) {
+          const auto& tr = tris[ti];
+          // Cheap reject by the triangle's bounding box.
+          const Eigen::Vector3d lo = tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
+                                hi = tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
+          if ((x.array() < lo.array() - r).any() || (x.array() > hi.array() + r).any()) continue;
+          int feature;
+          const Eigen::Vector3d q = closest_on_triangle(x, tr[0], tr[1], tr[2], feature);
+          const Eigen::Vector3d dv = q - x;
+          const double dist = dv.norm();
+          if (dist < r && dist > 0)
+            hits.push_back({q, dv / dist, r - dist, static_cast<int>(ti), feature});
+        }
+        // A sphere on a face also touches that face's edges through its neighbours: keep face
+        // contacts if there are any, else only the deepest edge or vertex contact.
+        if (hits.size() > 1) {
+          const bool any_face = std::any_of(hits.begin(), hits.end(),
+                                            [](const Hit& h) { return h.feature_kind == 0; });
+          if (any_face) {
+            hits.erase(std::remove_if(hits.begin(), hits.end(),
+                                      [](const Hit& h) { return h.feature_kind != 0; }),
+                       hits.end());
+          } else {
+            auto deepest =
+                std::max_element(hits.begin(), hits.end(),
+                                 [](const Hit& a, const Hit& c) { return a.overlap < c.overlap; });
+            const Hit keep = *deepest;
+            hits.assign(1, keep);
+          }
+        }
+      }
+      for (const Hit& h : hits) {
+        Body& B = bodies_[b];
+        if (h.overlap > settings_.max_overlap_fraction * r) {
+          std::ostringstream m;
+          m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body " << b
+            << " and wall '" << (w.name.empty() ? std::to_string(wi) : w.name)
+            << "' at t = " << time_ << " s";
+          throw DemError(
+              m.str(),
+              "the body started inside the wall, the time step is too large, or the wall moves "
+              "too fast");
+        }
+        ContactInput in;
+        in.overlap_m = h.overlap;
+        in.normal = h.normal;
+        in.radius_eff_m = r;
+        in.mass_eff_kg = B.mass_kg;
+        in.v_rel = (B.v + omega[b].cross(h.point - B.x)) - wall_point_velocity(w, h.point);
+        in.w_rel = omega[b] - w.motion.angular_velocity_rad_s;
+        in.friction = w.friction;
+        in.dt_s = dt_;
+        const uint64_t key = wall_key(static_cast<int>(k), static_cast<int>(wi), h.feature_id);
+        auto it = wall_history_.find(key);
+        std::vector<double> hist =
+            it != wall_history_.end() ? it->second : std::vector<double>(law_.history_size(), 0.0);
+        const ContactLaw::Result res = law_.evaluate(in, hist.data());
+        next[key] = std::move(hist);
+        ++contacts_this_step_;
+        B.force += res.force_N;
+        B.torque += (h.point - B.x).cross(res.force_N) + res.torque_Nm;
+        w.force_N -= res.force_N;
+      }
+    }
+  }
+  wall_history_ = std::move(next);
+}
+
+void World::step() {
+  if (!started_) start();
+  const double h = 0.5 * dt_;
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    Body& b = bodies_[i];
+    if (!active_[i]) continue;
+    if (b.fixed) {
+      b.x += b.v * dt_;
+      const double ang = b.fixed_omega.norm() * dt_;
+      if (ang > 0)
+        b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, b.fixed_omega.normalized())) * b.q)
+                  .normalized();
+      continue;
+    }
+    // Velocity Verlet: half kick, drift, (forces), half kick. Rotation: the free-body splitting
+    // over dt between the torque half kicks conserves |L| exactly and the energy to O(dt^2).
+    b.v += h * b.force / b.mass_kg;
+    b.L += h * b.torque;
+    b.x += dt_ * b.v;
+    Eigen::Vector3d Lb = b.q.conjugate() * b.L;
+    rotate_about(b, Lb, 0, h);
+    rotate_about(b, Lb, 1, h);
+    rotate_about(b, Lb, 2, dt_);
+    rotate_about(b, Lb, 1, h);
+    rotate_about(b, Lb, 0, h);
+    b.q.normalize();
+  }
+  time_ += dt_;
+  ++steps_;
+  update_sphere_positions();
+  if (needs_rebuild()) rebuild_neighbours();
+  compute_forces();
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    Body& b = bodies_[i];
+    if (!active_[i] || b.fixed) continue;
+    b.v += h * b.force / b.mass_kg;
+    b.L += h * b.torque;
+    if (!b.x.allFinite() || !b.v.allFinite() || !b.L.allFinite()) {
+      std::ostringstream m;
+      m << "body " << i << " has a non-finite position or velocity at t = " << time_ << " s";
+      throw DemError(m.str(),
+                     "the simulation blew up: reduce the time step or check the properties");
+    }
+  }
+}
+
+void World::run_until(double t_s) {
+  if (!started_) start();
+  while (time_ + 0.5 * dt_ < t_s) step();
+}
+
+double World::kinetic_energy_J() const {
+  double e = 0;
+  for (size_t i = 0; i < bodies_.size(); ++i)
+    if (active_[i]) e += bodies_[i].kinetic_energy_J();
+  return e;
+}
+
+World::State World::save_state() const {
+  State s;
+  s.bodies = bodies_;
+  s.active = active_;
+  for (const Pair& p : pairs_)
+    if (p.touching) s.pair_history.push_back({{p.i, p.j}, p.history});
+  for (const auto& [k, v] : wall_history_) s.wall_history.push_back({k, v});
+  std::sort(s.wall_history.begin(), s.wall_history.end());
+  s.time_s = time_;
+  s.steps = steps_;
+  return s;
+}
+
+void World::load_state(const State& s) {
+  if (s.bodies.size() != bodies_.size())
+    throw DemError("checkpoint holds another number of bodies", "");
+  bodies_ = s.bodies;
+  active_ = s.active;
+  time_ = s.time_s;
+  steps_ = s.steps;
+  if (!started_) start();
+  update_sphere_positions();
+  pairs_.clear();
+  rebuild_neighbours();
+  std::unordered_map<uint64_t, const std::vector<double>*> hist;
+  for (const auto& [ij, h] : s.pair_history) hist[pair_key(ij[0], ij[1])] = &h;
+  for (Pair& p : pairs_) {
+    auto it = hist.find(pair_key(p.i, p.j));
+    if (it != hist.end()) {
+      p.history = *it->second;
+      p.touching = true;
+    }
+  }
+  wall_history_.clear();
+  for (const auto& [k, v] : s.wall_history) wall_history_[k] = v;
+  // Forces of the saved step: recomputing them changes the shear history a second time, so the
+  // contact updates are replayed from the saved history instead.
+  const auto pairs_before = pairs_;
+  const auto walls_before = wall_history_;
+  compute_forces();
+  pairs_ = pairs_before;
+  wall_history_ = walls_before;
+}
+
+}  // namespace dem
