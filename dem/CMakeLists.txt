@@ -4,6 +4,9 @@ add_library(dem STATIC
   src/params.cpp
   src/world.cpp
   src/sphere_body.cpp
+  src/scenario.cpp
+  src/checkpoint.cpp
+  src/output.cpp
   src/contact/registry.cpp
   src/contact/contact_law.cpp
   src/contact/normal.cpp

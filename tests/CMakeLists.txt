@@ -39,7 +39,8 @@ rockclump_test(test_clumplib
   clumplib/test_atomic_write.cpp)
 rockclump_test(test_tools
   tools/test_inspect_cli.cpp
-  tools/test_fit_cli.cpp)
+  tools/test_fit_cli.cpp
+  tools/test_simulate_cli.cpp)
 rockclump_test(test_dem
   dem/test_normal_impact.cpp
   dem/test_sliding_and_rolling.cpp

@@ -3,6 +3,8 @@ add_executable(rockclump
   src/main.cpp
   src/cmd_inspect.cpp
   src/cmd_make_rocks.cpp
-  src/cmd_fit.cpp)
+  src/cmd_fit.cpp
+  src/cmd_simulate.cpp
+  src/json_params.cpp)
 target_include_directories(rockclump PRIVATE src)
-target_link_libraries(rockclump PRIVATE meshio shapefit clumplib nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(rockclump PRIVATE meshio shapefit clumplib dem TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -162,6 +162,12 @@ double World::critical_time_step_s() const {
 }
 
 void World::start() {
+  prepare();
+  compute_forces();
+  started_ = true;
+}
+
+void World::prepare() {
   const double crit = critical_time_step_s();
   if (settings_.time_step_s > 0) {
     if (std::isfinite(crit) && settings_.time_step_s > crit) {
@@ -180,8 +186,6 @@ void World::start() {
   skin_ = settings_.skin_m > 0 ? settings_.skin_m : 0.2 * rmax;
   update_sphere_positions();
   rebuild_neighbours();
-  compute_forces();
-  started_ = true;
 }
 
 void World::wall_pose(const Wall& w, Eigen::Matrix3d& R, Eigen::Vector3d& t) const {
@@ -544,11 +548,13 @@ World::State World::save_state() const {
 void World::load_state(const State& s) {
   if (s.bodies.size() != bodies_.size())
     throw DemError("checkpoint holds another number of bodies", "");
+  if (!started_) start();
+  // The saved bodies carry the forces of their step; recomputing them would advance the shear
+  // history a second time, so only the neighbour list is rebuilt and the histories put back.
   bodies_ = s.bodies;
   active_ = s.active;
   time_ = s.time_s;
   steps_ = s.steps;
-  if (!started_) start();
   update_sphere_positions();
   pairs_.clear();
   rebuild_neighbours();
@@ -563,13 +569,6 @@ void World::load_state(const State& s) {
   }
   wall_history_.clear();
   for (const auto& [k, v] : s.wall_history) wall_history_[k] = v;
-  // Forces of the saved step: recomputing them changes the shear history a second time, so the
-  // contact updates are replayed from the saved history instead.
-  const auto pairs_before = pairs_;
-  const auto walls_before = wall_history_;
-  compute_forces();
-  pairs_ = pairs_before;
-  wall_history_ = walls_before;
 }
 
 }  // namespace dem

@@ -42,6 +42,15 @@ bool looks_like_ascii_stl(const std::string& b) {
   return b.find("facet") != std::string::npos || b.find("endsolid") != std::string::npos;
 }
 
+// Text formats hold no NUL bytes; assimp's text parsers stop advancing at one (found by
+// fuzzing: an ASCII PLY with NULs in its body hung the loader).
+void require_text(const std::string& b, const char* format) {
+  const size_t z = b.find('\0');
+  if (z != std::string::npos)
+    throw MeshError(std::string(format) + " file holds a NUL byte at offset " + std::to_string(z),
+                    "binary data in a text format: the file is corrupt");
+}
+
 // Returns the bytes assimp should read (a binary STL with trailing bytes is trimmed).
 std::string precheck_stl(const std::string& b) {
   if (b.size() >= 84) {
@@ -52,7 +61,10 @@ std::string precheck_stl(const std::string& b) {
       if (n == 0) throw MeshError("binary STL holds no triangles", "the scan is empty");
       return b;
     }
-    if (looks_like_ascii_stl(b)) return b;
+    if (looks_like_ascii_stl(b)) {
+      require_text(b, "ASCII STL");
+      return b;
+    }
     if (expected > b.size()) {
       std::ostringstream m;
       if (expected > 16 * b.size()) {
@@ -68,7 +80,10 @@ std::string precheck_stl(const std::string& b) {
     if (n == 0) throw MeshError("binary STL holds no triangles", "the scan is empty");
     return b.substr(0, expected);  // trailing bytes after the last facet are ignored
   }
-  if (looks_like_ascii_stl(b)) return b;
+  if (looks_like_ascii_stl(b)) {
+    require_text(b, "ASCII STL");
+    return b;
+  }
   throw MeshError("file is too short for a binary STL (84-byte header) and is not ASCII STL",
                   "the file is truncated or not an STL");
 }
@@ -104,6 +119,8 @@ PlyLayout precheck_ply(const std::string& b) {
   if (end == std::string::npos)
     throw MeshError("PLY header has no end_header line", "the file is truncated or corrupt");
   size_t body = end + 10;
+  if (body < b.size() && b[body] != '\r' && b[body] != '\n')
+    throw MeshError("PLY end_header is not followed by a line end", "the header is corrupt");
   if (body < b.size() && b[body] == '\r') ++body;
   if (body < b.size() && b[body] == '\n') ++body;
   const uint64_t remaining = b.size() - std::min(body, b.size());
@@ -174,6 +191,7 @@ PlyLayout precheck_ply(const std::string& b) {
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
     throw MeshError("PLY format '" + format + "' is not understood",
                     "expected ascii, binary_little_endian or binary_big_endian");
+  if (format == "ascii") require_text(b, "ASCII PLY");
   const bool binary = format != "ascii";
   bool have_vertex = false, have_face = false;
   for (const Element& e : elements) {
@@ -271,6 +289,7 @@ bool off_line(std::istringstream& in, std::string& line) {
 }
 
 void precheck_off(const std::string& b) {
+  require_text(b, "OFF");
   std::istringstream in(b);
   std::string line;
   if (!off_line(in, line)) throw MeshError("OFF file is empty", "check the file");
@@ -321,6 +340,7 @@ void precheck_off(const std::string& b) {
 }
 
 void precheck_obj(const std::string& b) {
+  require_text(b, "OBJ");
   std::istringstream in(b);
   std::string line;
   long long nv = 0, max_index = 0, max_line = 0, lineno = 0, faces = 0;

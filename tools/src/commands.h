@@ -10,5 +10,6 @@ using Runner = std::function<int()>;
 Runner add_inspect(CLI::App& app);
 Runner add_make_rocks(CLI::App& app);
 Runner add_fit(CLI::App& app);
+Runner add_simulate(CLI::App& app);
 
 }  // namespace rockclump_cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   reg(rockclump_cli::add_inspect);
   reg(rockclump_cli::add_make_rocks);
   reg(rockclump_cli::add_fit);
+  reg(rockclump_cli::add_simulate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

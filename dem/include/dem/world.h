@@ -85,8 +85,9 @@ class World {
 
   int add_body(const BodySpec& spec);  // returns the body index
   int add_wall(const Wall& wall);
-  // Validates (time step against the critical one) and computes the first forces. Throws
-  // DemError when the step is above critical.
+  // Chooses and checks the time step (DemError when above critical), places the spheres and
+  // builds the neighbour list; start() then computes the first forces.
+  void prepare();
   void start();
   void step();
   void run_until(double t_s);

@@ -1,0 +1,164 @@
+// rockclump simulate: the scenario form of the issue, bad scenarios, and a run killed at random
+// moments and resumed that ends exactly as an uninterrupted one.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "support/run.h"
+
+namespace {
+
+const char* kBounce = R"({"time_step_s": 1e-6, "duration_s": 0.02, "gravity_m_s2": [0, 0, -9.81],
+ "contact": {"normal": "linear", "kn_N_m": 1e5, "ks_N_m": 1e5, "friction": 0.5, "damping_ratio": 0.1},
+ "walls": [{"type": "plane", "point_m": [0, 0, 0], "normal": [0, 0, 1], "friction": 0.5}],
+ "bodies": [{"spheres_m": [[0, 0, 0, 0.01]], "density_kg_m3": 2610, "position_m": [0, 0, 0.0105],
+             "velocity_m_s": [0, 0, -1], "angular_velocity_rad_s": [0, 0, 0]}],
+ "output": {"interval_s": 1e-4}})";
+
+// A small pile of clumps in a box: enough contacts for the shear history to matter on resume.
+std::string pile_scenario() {
+  nlohmann::json j = {
+      {"duration_s", 0.4},
+      {"contact",
+       {{"normal", "linear"},
+        {"kn_N_m", 5e4},
+        {"ks_N_m", 5e4},
+        {"friction", 0.5},
+        {"damping_ratio", 0.3}}},
+      {"walls",
+       {{{"type", "box"}, {"min_m", {0, 0, 0}}, {"max_m", {0.06, 0.06, 0.2}}, {"friction", 0.4}}}},
+      {"output", {{"interval_s", 5e-3}, {"checkpoint_interval_s", 0.01}}}};
+  nlohmann::json bodies = nlohmann::json::array();
+  for (int k = 0; k < 24; ++k) {
+    const double x = 0.012 + 0.018 * (k % 3), y = 0.012 + 0.018 * ((k / 3) % 3),
+                 z = 0.015 + 0.02 * (k / 9);
+    bodies.push_back({{"spheres_m", {{-0.003, 0, 0, 0.005}, {0.003, 0.001, 0, 0.004}}},
+                      {"density_kg_m3", 2610},
+                      {"position_m", {x + 0.001 * (k % 2), y, z}},
+                      {"angular_velocity_rad_s", {0, 3.0 * (k % 5), 0}}});
+  }
+  j["bodies"] = bodies;
+  return j.dump();
+}
+
+}  // namespace
+
+TEST(SimulateCli, IssueScenarioWritesBodiesCsvAndSummary) {
+  testshapes::TempDir d;
+  const std::string s = d.write("s.json", kBounce);
+  const auto r = testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = testshapes::slurp(d.file("out/bodies.csv"));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "time_s,body,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,qw,qx,qy,qz");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 201);  // header, t = 0 and every 1e-4 s
+  const auto j = nlohmann::json::parse(testshapes::slurp(d.file("out/summary.json")));
+  EXPECT_EQ(j["steps"], 20000);
+  EXPECT_GT(j["wall_seconds"].get<double>(), 0);
+  EXPECT_GT(j["sphere_steps_per_second"].get<double>(), 0);
+  // It bounced: the last row moves upward or rests above the floor.
+  std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  for (int field = 0; field < 4; ++field) last = last.substr(last.find(',') + 1);  // to z_m
+  EXPECT_GT(std::stod(last), 0.0105);
+}
+
+TEST(SimulateCli, BadScenariosGetOneClearErrorAndExitCodeTwo) {
+  testshapes::TempDir d;
+  auto edit = [&](auto f) {
+    nlohmann::json j = nlohmann::json::parse(kBounce);
+    f(j);
+    return j.dump();
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {edit([](nlohmann::json& j) { j["contact"]["kn_N_mm"] = 1; }),
+       "/contact/kn_N_mm: unknown key 'kn_N_mm'"},
+      {edit([](nlohmann::json& j) { j["bodies"][0]["colour"] = "red"; }),
+       "/bodies/0/colour: unknown key 'colour'"},
+      {edit([](nlohmann::json& j) { j["contact"]["kn_N_m"] = -1e5; }),
+       "/contact/kn_N_m: 'kn_N_m' must be positive"},
+      {edit([](nlohmann::json& j) {
+         j["bodies"][0]["position_m"] = {0, 0, -0.5};
+       }),
+       "body 0 starts behind wall 0 (outside the domain)"},
+      {edit([](nlohmann::json& j) { j["time_step_s"] = 1e-3; }), "is above the critical step"},
+      {std::string(kBounce).replace(std::string(kBounce).find("2610"), 4, "NaN"), "not valid JSON"},
+      {edit([](nlohmann::json& j) { j["contact"]["normal"] = "springy"; }),
+       "unknown normal model 'springy'"},
+      {edit([](nlohmann::json& j) { j.erase("duration_s"); }), "missing key 'duration_s'"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE(cases[i].second);
+    const std::string s = d.write("bad" + std::to_string(i) + ".json", cases[i].first);
+    const auto r = testshapes::run_rockclump("simulate '" + s + "' -o '" +
+                                             d.file("o" + std::to_string(i)) + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err.rfind("error: " + s + ": ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(cases[i].second), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(SimulateCli, RunKilledAtRandomMomentsAndResumedEndsExactlyAsAnUninterruptedRun) {
+  testshapes::TempDir d;
+  const std::string s = d.write("pile.json", pile_scenario());
+  const auto whole = testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("whole") + "'");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const auto j = nlohmann::json::parse(testshapes::slurp(d.file("whole/summary.json")));
+  const double seconds = j["wall_seconds"].get<double>();
+
+  std::mt19937 rng(7);
+  const std::string out = d.file("killed");
+  bool started = false, finished = false;
+  for (int attempt = 0; attempt < 12 && !finished; ++attempt) {
+    const std::string resume =
+        started && std::filesystem::exists(out + "/checkpoint.bin") ? out + "/checkpoint.bin" : "";
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      dup2(null, 1);
+      dup2(null, 2);
+      if (resume.empty())
+        execl(ROCKCLUMP_EXE, ROCKCLUMP_EXE, "simulate", s.c_str(), "-o", out.c_str(), nullptr);
+      else
+        execl(ROCKCLUMP_EXE, ROCKCLUMP_EXE, "simulate", s.c_str(), "-o", out.c_str(), "--resume",
+              resume.c_str(), nullptr);
+      _exit(127);
+    }
+    started = true;
+    const double frac = std::uniform_real_distribution<double>(0.1, 0.5)(rng);
+    std::this_thread::sleep_for(std::chrono::duration<double>(frac * seconds + 0.05));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    finished = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }
+  if (!finished) {
+    const auto r = testshapes::run_rockclump("simulate '" + s + "' -o '" + out + "' --resume '" +
+                                             out + "/checkpoint.bin'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_EQ(testshapes::slurp(out + "/bodies.csv"), testshapes::slurp(d.file("whole/bodies.csv")));
+}
+
+TEST(SimulateCli, CheckpointOfAnotherScenarioIsRefused) {
+  testshapes::TempDir d;
+  const std::string a = d.write("a.json", kBounce);
+  ASSERT_EQ(testshapes::run_rockclump("simulate '" + a + "' -o '" + d.file("a") + "'").exit_code,
+            0);
+  nlohmann::json j = nlohmann::json::parse(kBounce);
+  j["duration_s"] = 0.03;
+  const std::string b = d.write("b.json", j.dump());
+  const auto r = testshapes::run_rockclump("simulate '" + b + "' -o '" + d.file("a") +
+                                           "' --resume '" + d.file("a/checkpoint.bin") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("belongs to another scenario"), std::string::npos) << r.err;
+}

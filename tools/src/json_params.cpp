@@ -1,0 +1,77 @@
+#include "json_params.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "dem/dem_error.h"
+
+namespace rockclump_cli {
+namespace {
+
+dem::ParamValue to_value(const nlohmann::json& j, const std::string& where) {
+  dem::ParamValue v;
+  v.where = where;
+  if (j.is_boolean()) {
+    v.value = j.get<bool>();
+  } else if (j.is_number()) {
+    v.value = j.get<double>();
+  } else if (j.is_string()) {
+    v.value = j.get<std::string>();
+  } else if (j.is_array()) {
+    dem::ParamValue::List list;
+    for (size_t i = 0; i < j.size(); ++i)
+      list.push_back(to_value(j[i], where + "/" + std::to_string(i)));
+    v.value = std::move(list);
+  } else if (j.is_object()) {
+    v.value = std::make_shared<dem::Params>(json_to_params(j, where));
+  } else {
+    throw dem::DemError(where + ": null is not a value here",
+                        "give a number, string, list or object");
+  }
+  return v;
+}
+
+}  // namespace
+
+namespace {
+// Values are named by JSON pointer after the file: "FILE: /contact/kn_N_m".
+dem::Params object_params(const nlohmann::json& j, const std::string& where,
+                          const std::string& child_prefix) {
+  if (!j.is_object()) throw dem::DemError(where + ": must be a JSON object", "{ ... }");
+  dem::Params p(where);
+  for (auto it = j.begin(); it != j.end(); ++it)
+    p.set(it.key(), to_value(it.value(), child_prefix + it.key()));
+  return p;
+}
+}  // namespace
+
+dem::Params json_to_params(const nlohmann::json& j, const std::string& where) {
+  // The root is named by the file alone; a nested object by its pointer.
+  const bool root = where.find(": /") == std::string::npos;
+  return object_params(j, where, root ? where + ": /" : where + "/");
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw dem::DemError(path + ": cannot be opened", "check the path");
+  std::ostringstream s;
+  s << in.rdbuf();
+  try {
+    return nlohmann::json::parse(s.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    const size_t cut = what.find("] ");
+    if (cut != std::string::npos) what = what.substr(cut + 2);
+    throw dem::DemError(path + ": not valid JSON: " + what, "NaN, Inf and comments are not JSON");
+  }
+}
+
+uint64_t file_fingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  uint64_t h = 1469598103934665603ull;
+  char c;
+  while (in.get(c)) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace rockclump_cli

@@ -1,0 +1,20 @@
+// JSON to dem::Params: every value remembers where it came from ("FILE: /contact/kn_N_m").
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "dem/params.h"
+
+namespace rockclump_cli {
+
+// Throws dem::DemError naming the place for a value that is not a number, string, boolean,
+// list or object (null).
+dem::Params json_to_params(const nlohmann::json& j, const std::string& where);
+
+// Reads a JSON file; throws dem::DemError with `FILE: line L, column C: ...` for invalid JSON.
+nlohmann::json read_json_file(const std::string& path);
+
+// FNV-1a of a file's bytes (0 if unreadable).
+uint64_t file_fingerprint(const std::string& path);
+
+}  // namespace rockclump_cli
