@@ -38,7 +38,7 @@ const std::vector<BadCase> kCorpus = {
     {"two_components.obj", "mesh has 2 separate components", true},
     {"garbage.stl", "not a valid STL", false},
     {"garbage.ply", "PLY header has no end_header", false},
-    {"garbage.obj", "OBJ file has no vertices or no faces", false},
+    {"garbage.obj", "OBJ file holds a NUL byte", false},
     {"unknown_extension.xyz", "unknown extension '.xyz'", false},
     {"a_directory.stl", "is a directory", false},
     {"does_not_exist.stl", "file does not exist", false},
