@@ -3,3 +3,6 @@
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE meshio shapefit clumplib TBB::tbb)
 target_compile_definitions(bench_fit PRIVATE ROCKCLUMP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+add_executable(bench_dem bench_dem.cpp)
+target_link_libraries(bench_dem PRIVATE dem clumplib TBB::tbb)
+target_compile_definitions(bench_dem PRIVATE ROCKCLUMP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

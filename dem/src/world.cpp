@@ -4,6 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "dem/dem_error.h"
 
 namespace dem {
@@ -60,6 +63,8 @@ void rotate_about(Body& b, Eigen::Vector3d& Lb, int k, double tau) {
 
 Eigen::Vector3d Body::omega() const {
   if (fixed) return fixed_omega;
+  const Eigen::Vector3d& I = principal_moments_kgm2;
+  if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) return L / I[0];
   const Eigen::Matrix3d R = q.toRotationMatrix();
   const Eigen::Vector3d Lb = R.transpose() * L;
   return R * Lb.cwiseQuotient(principal_moments_kgm2);
@@ -232,10 +237,13 @@ bool World::needs_rebuild() const {
 void World::rebuild_neighbours() {
   pos_at_build_ = pos_;
   time_at_build_ = time_;
-  std::unordered_map<uint64_t, std::vector<double>> keep;
-  for (Pair& p : pairs_)
-    if (p.touching) keep.emplace(pair_key(p.i, p.j), std::move(p.history));
+  const int H = law_.history_size();
+  std::unordered_map<uint64_t, size_t> keep;  // touching pair -> its old history offset
+  for (size_t n = 0; n < pairs_.size(); ++n)
+    if (pairs_[n].touching) keep.emplace(pair_key(pairs_[n].i, pairs_[n].j), n * H);
+  const std::vector<double> old_history = std::move(pair_history_);
   pairs_.clear();
+  pair_history_.clear();
   const size_t n = pos_.size();
   if (n == 0) return;
   double rmax = 0;
@@ -288,21 +296,21 @@ void World::rebuild_neighbours() {
             if (j <= static_cast<int>(k) || sphere_body_[j] == sphere_body_[k]) continue;
             const double reach = radius_[k] + radius_[j] + skin_;
             if ((pos_[j] - pos_[k]).squaredNorm() > reach * reach) continue;
-            Pair p{static_cast<int>(k), j, {}, false};
-            auto it = keep.find(pair_key(p.i, p.j));
-            if (it != keep.end()) {
-              p.history = std::move(it->second);
-              p.touching = true;
-            } else {
-              p.history.assign(law_.history_size(), 0.0);
-            }
-            pairs_.push_back(std::move(p));
+            pairs_.push_back(Pair{static_cast<int>(k), j, false});
           }
         }
   }
   // Deterministic order whatever the cell layout: by (i, j).
   std::sort(pairs_.begin(), pairs_.end(),
             [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  pair_history_.assign(pairs_.size() * H, 0.0);
+  for (size_t n = 0; n < pairs_.size(); ++n) {
+    auto it = keep.find(pair_key(pairs_[n].i, pairs_[n].j));
+    if (it == keep.end()) continue;
+    pairs_[n].touching = true;
+    std::copy(old_history.begin() + it->second, old_history.begin() + it->second + H,
+              pair_history_.begin() + n * H);
+  }
 }
 
 void World::compute_forces() {
@@ -313,15 +321,16 @@ void World::compute_forces() {
     b.torque.setZero();
   }
   for (Wall& w : walls_) w.force_N.setZero();
-  std::vector<Eigen::Vector3d> omega(bodies_.size());
-  for (size_t i = 0; i < bodies_.size(); ++i) omega[i] = bodies_[i].omega();
+  omega_.resize(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) omega_[i] = bodies_[i].omega();
+  const std::vector<Eigen::Vector3d>& omega = omega_;
 
   const double max_frac = settings_.max_overlap_fraction;
-  auto check_overlap = [&](double overlap, double r, int body, const std::string& with) {
+  auto check_overlap = [&](double overlap, double r, int body, int other) {
     if (overlap > max_frac * r) {
       std::ostringstream m;
       m << "overlap of " << 100 * overlap / r << " % of a sphere's radius between body " << body
-        << " and " << with << " at t = " << time_ << " s";
+        << " and body " << other << " at t = " << time_ << " s";
       throw DemError(
           m.str(),
           "the time step is too large for the stiffness, the bodies were created overlapping, "
@@ -329,44 +338,61 @@ void World::compute_forces() {
     }
   };
 
-  for (Pair& p : pairs_) {
-    const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
-    const double dist = d.norm(), sum = radius_[p.i] + radius_[p.j];
-    if (dist >= sum || dist <= 0) {
-      if (p.touching) std::fill(p.history.begin(), p.history.end(), 0.0);
-      p.touching = false;
-      continue;
-    }
-    const int bi = sphere_body_[p.i], bj = sphere_body_[p.j];
-    Body &A = bodies_[bi], &B = bodies_[bj];
-    ContactInput in;
-    in.overlap_m = sum - dist;
-    check_overlap(in.overlap_m, std::min(radius_[p.i], radius_[p.j]), bi,
-                  "body " + std::to_string(bj));
-    in.normal = d / dist;
-    in.radius_eff_m = radius_[p.i] * radius_[p.j] / sum;
-    const double ma = A.fixed ? INFINITY : A.mass_kg, mb = B.fixed ? INFINITY : B.mass_kg;
-    in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
-    const Eigen::Vector3d pc = pos_[p.i] + in.normal * (radius_[p.i] - 0.5 * in.overlap_m);
-    in.v_rel = (A.v + omega[bi].cross(pc - A.x)) - (B.v + omega[bj].cross(pc - B.x));
-    in.w_rel = omega[bi] - omega[bj];
-    in.friction = law_.particle_friction();
-    in.dt_s = dt_;
-    const ContactLaw::Result r = law_.evaluate(in, p.history.data());
-    p.touching = true;
+  const int H = law_.history_size();
+  pair_force_.resize(pairs_.size());
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, pairs_.size(), 256),
+      [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t n = range.begin(); n < range.end(); ++n) {
+          Pair& p = pairs_[n];
+          PairForce& out = pair_force_[n];
+          out.active = false;
+          double* hist = pair_history_.data() + n * H;
+          const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
+          const double dist2 = d.squaredNorm(), sum = radius_[p.i] + radius_[p.j];
+          if (dist2 >= sum * sum || dist2 <= 0) {
+            if (p.touching) std::fill(hist, hist + H, 0.0);
+            p.touching = false;
+            continue;
+          }
+          const double dist = std::sqrt(dist2);
+          const int bi = sphere_body_[p.i], bj = sphere_body_[p.j];
+          const Body &A = bodies_[bi], &B = bodies_[bj];
+          ContactInput in;
+          in.overlap_m = sum - dist;
+          check_overlap(in.overlap_m, std::min(radius_[p.i], radius_[p.j]), bi, bj);
+          in.normal = d / dist;
+          in.radius_eff_m = radius_[p.i] * radius_[p.j] / sum;
+          const double ma = A.fixed ? INFINITY : A.mass_kg, mb = B.fixed ? INFINITY : B.mass_kg;
+          in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
+          const Eigen::Vector3d pc = pos_[p.i] + in.normal * (radius_[p.i] - 0.5 * in.overlap_m);
+          in.v_rel = (A.v + omega[bi].cross(pc - A.x)) - (B.v + omega[bj].cross(pc - B.x));
+          in.w_rel = omega[bi] - omega[bj];
+          in.friction = law_.particle_friction();
+          in.dt_s = dt_;
+          const ContactLaw::Result r = law_.evaluate(in, hist);
+          p.touching = true;
+          out.active = true;
+          out.force = r.force_N;
+          out.torque_i = (pc - A.x).cross(r.force_N) + r.torque_Nm;
+          out.torque_j = (pc - B.x).cross(r.force_N) + r.torque_Nm;
+        }
+      });
+  for (size_t n = 0; n < pairs_.size(); ++n) {
+    const PairForce& f = pair_force_[n];
+    if (!f.active) continue;
+    Body &A = bodies_[sphere_body_[pairs_[n].i]], &B = bodies_[sphere_body_[pairs_[n].j]];
     ++contacts_this_step_;
-    A.force += r.force_N;
-    B.force -= r.force_N;
-    A.torque += (pc - A.x).cross(r.force_N) + r.torque_Nm;
-    B.torque -= (pc - B.x).cross(r.force_N) + r.torque_Nm;
+    A.force += f.force;
+    B.force -= f.force;
+    A.torque += f.torque_i;
+    B.torque -= f.torque_j;
   }
   add_wall_contacts();
 }
 
 void World::add_wall_contacts() {
-  std::unordered_map<uint64_t, std::vector<double>> next;
-  std::vector<Eigen::Vector3d> omega(bodies_.size());
-  for (size_t i = 0; i < bodies_.size(); ++i) omega[i] = bodies_[i].omega();
+  const std::vector<Eigen::Vector3d>& omega = omega_;
   struct Hit {
     Eigen::Vector3d point, normal;  // normal: from the sphere towards the wall
     double overlap;
@@ -459,11 +485,10 @@ void World::add_wall_contacts() {
         in.friction = w.friction;
         in.dt_s = dt_;
         const uint64_t key = wall_key(static_cast<int>(k), static_cast<int>(wi), h.feature_id);
-        auto it = wall_history_.find(key);
-        std::vector<double> hist =
-            it != wall_history_.end() ? it->second : std::vector<double>(law_.history_size(), 0.0);
-        const ContactLaw::Result res = law_.evaluate(in, hist.data());
-        next[key] = std::move(hist);
+        auto [it, fresh] = wall_history_.try_emplace(key);
+        if (fresh) it->second.history.assign(law_.history_size(), 0.0);
+        it->second.step = steps_;
+        const ContactLaw::Result res = law_.evaluate(in, it->second.history.data());
         ++contacts_this_step_;
         B.force += res.force_N;
         B.torque += (h.point - B.x).cross(res.force_N) + res.torque_Nm;
@@ -471,7 +496,9 @@ void World::add_wall_contacts() {
       }
     }
   }
-  wall_history_ = std::move(next);
+  // Contacts that ended this step lose their history.
+  for (auto it = wall_history_.begin(); it != wall_history_.end();)
+    it = it->second.step == steps_ ? std::next(it) : wall_history_.erase(it);
 }
 
 void World::step() {
@@ -493,12 +520,20 @@ void World::step() {
     b.v += h * b.force / b.mass_kg;
     b.L += h * b.torque;
     b.x += dt_ * b.v;
-    Eigen::Vector3d Lb = b.q.conjugate() * b.L;
-    rotate_about(b, Lb, 0, h);
-    rotate_about(b, Lb, 1, h);
-    rotate_about(b, Lb, 2, dt_);
-    rotate_about(b, Lb, 1, h);
-    rotate_about(b, Lb, 0, h);
+    if (b.L.squaredNorm() == 0) continue;  // not turning: nothing to rotate
+    const Eigen::Vector3d& I = b.principal_moments_kgm2;
+    if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) {
+      // Isotropic (a sphere): omega = L / I is constant between kicks, one exact rotation.
+      const Eigen::Vector3d w = b.L / I[0];
+      b.q = Eigen::Quaterniond(Eigen::AngleAxisd(w.norm() * dt_, w.normalized())) * b.q;
+    } else {
+      Eigen::Vector3d Lb = b.q.conjugate() * b.L;
+      rotate_about(b, Lb, 0, h);
+      rotate_about(b, Lb, 1, h);
+      rotate_about(b, Lb, 2, dt_);
+      rotate_about(b, Lb, 1, h);
+      rotate_about(b, Lb, 0, h);
+    }
     b.q.normalize();
   }
   time_ += dt_;
@@ -536,9 +571,13 @@ World::State World::save_state() const {
   State s;
   s.bodies = bodies_;
   s.active = active_;
-  for (const Pair& p : pairs_)
-    if (p.touching) s.pair_history.push_back({{p.i, p.j}, p.history});
-  for (const auto& [k, v] : wall_history_) s.wall_history.push_back({k, v});
+  const int H = law_.history_size();
+  for (size_t n = 0; n < pairs_.size(); ++n)
+    if (pairs_[n].touching)
+      s.pair_history.push_back({{pairs_[n].i, pairs_[n].j},
+                                std::vector<double>(pair_history_.begin() + n * H,
+                                                    pair_history_.begin() + (n + 1) * H)});
+  for (const auto& [k, v] : wall_history_) s.wall_history.push_back({k, v.history});
   std::sort(s.wall_history.begin(), s.wall_history.end());
   s.time_s = time_;
   s.steps = steps_;
@@ -560,15 +599,15 @@ void World::load_state(const State& s) {
   rebuild_neighbours();
   std::unordered_map<uint64_t, const std::vector<double>*> hist;
   for (const auto& [ij, h] : s.pair_history) hist[pair_key(ij[0], ij[1])] = &h;
-  for (Pair& p : pairs_) {
-    auto it = hist.find(pair_key(p.i, p.j));
-    if (it != hist.end()) {
-      p.history = *it->second;
-      p.touching = true;
-    }
+  const int H = law_.history_size();
+  for (size_t n = 0; n < pairs_.size(); ++n) {
+    auto it = hist.find(pair_key(pairs_[n].i, pairs_[n].j));
+    if (it == hist.end()) continue;
+    pairs_[n].touching = true;
+    std::copy(it->second->begin(), it->second->end(), pair_history_.begin() + n * H);
   }
   wall_history_.clear();
-  for (const auto& [k, v] : s.wall_history) wall_history_[k] = v;
+  for (const auto& [k, v] : s.wall_history) wall_history_[k] = WallContact{v, steps_};
 }
 
 }  // namespace dem

@@ -122,8 +122,13 @@ class World {
  private:
   struct Pair {
     int i, j;  // spheres, i < j, different bodies
-    std::vector<double> history;
     bool touching = false;
+  };
+  // Results of one contact, summed into the bodies in a fixed order after the parallel pass, so
+  // the forces do not depend on the number of threads.
+  struct PairForce {
+    Eigen::Vector3d force, torque_i, torque_j;
+    bool active;
   };
   void update_sphere_positions();
   bool needs_rebuild() const;
@@ -143,7 +148,14 @@ class World {
   std::vector<int> sphere_body_;
   std::vector<Eigen::Vector3d> pos_, pos_at_build_;
   std::vector<Pair> pairs_;
-  std::unordered_map<uint64_t, std::vector<double>> wall_history_;  // (sphere, wall, feature)
+  std::vector<double> pair_history_;  // law_.history_size() per pair, in pair order
+  std::vector<PairForce> pair_force_;
+  std::vector<Eigen::Vector3d> omega_;  // angular velocities of this step's force pass
+  struct WallContact {
+    std::vector<double> history;
+    int64_t step;  // the last step it touched
+  };
+  std::unordered_map<uint64_t, WallContact> wall_history_;  // key: (sphere, wall, feature)
   double time_ = 0, dt_ = 0, skin_ = 0, wall_shift_at_build_ = 0;
   double time_at_build_ = 0;
   int64_t steps_ = 0;
