@@ -162,3 +162,11 @@ TEST(SimulateCli, CheckpointOfAnotherScenarioIsRefused) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("belongs to another scenario"), std::string::npos) << r.err;
 }
+
+TEST(SimulateCli, ResultsAreIdenticalForOneAndTwoThreads) {
+  testshapes::TempDir d;
+  const std::string s = d.write("pile.json", pile_scenario());
+  ASSERT_EQ(testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("t1") + "' --threads 1").exit_code, 0);
+  ASSERT_EQ(testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("t2") + "' --threads 2").exit_code, 0);
+  EXPECT_EQ(testshapes::slurp(d.file("t1/bodies.csv")), testshapes::slurp(d.file("t2/bodies.csv")));
+}

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The DEM speed benchmark: our solver and LIGGGHTS (Debian package `liggghts`) side by side on the
+# anchor scenarios of ../shared/anchors/dem, on the same cores in one run, for 1 and 2 threads
+# (LIGGGHTS: 1 and 2 MPI ranks; its multisphere clumps run serially only).
+# Usage: bench/dem_vs_liggghts.sh [STEP_FRACTION]   (1 = the anchors' step counts; default 0.1)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+anchors="$here/../shared/anchors/dem"
+ours="$here/build/bench/bench_dem"
+frac="${1:-0.1}"
+[ -x "$ours" ] || { echo "build first: tools/bootstrap build"; exit 2; }
+for p in liggghts openmpi-bin; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || {
+    echo "installing $p"; apt-get install -y -q "$p" >/dev/null; }
+done
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cp -r "$anchors/liggghts" "$anchors/init" "$work/"
+
+liggghts_rate() {  # deck steps ranks -> sphere-steps/s from the timed loop of the last run
+  local deck=$1 steps=$2 ranks=$3 log="$work/log.$1.$3"
+  (cd "$work/liggghts" && if [ "$ranks" = 1 ]; then
+      liggghts -in "$deck" -var nsteps "$steps" -var init ../init -log "$log" >/dev/null
+    else
+      mpirun --allow-run-as-root --oversubscribe -np "$ranks" liggghts -in "$deck" -var nsteps "$steps" \
+        -var init ../init -var px "$ranks" -log "$log" >/dev/null
+    fi)
+  # "Loop time of T on P procs for S steps with A atoms": the last one is the timed run.
+  awk '/^Loop time of/ {t=$4; s=$9; a=$12} END {if (t > 0) printf "%.3g", a * s / t}' "$log"
+}
+
+printf "%-8s %-7s %14s %14s %8s\n" scenario threads rockclump liggghts ratio
+for sc in spheres:in.spheres:20000 dense:in.dense:5000 clumps:in.clumps:20000; do
+  IFS=: read -r name deck full <<<"$sc"
+  steps=$(awk -v f="$frac" -v n="$full" 'BEGIN {s = int(f * n); if (s < 100) s = 100; print s}')
+  for t in 1 2; do
+    o=$("$ours" "$name" "$steps" "$t" | sed -E 's/.* ([0-9.e+]+) sphere-steps\/s.*/\1/')
+    if [ "$name" = clumps ] && [ "$t" = 2 ]; then
+      l="n/a"  # LIGGGHTS-PUBLIC multisphere is serial only
+    else
+      l=$(liggghts_rate "$deck" "$steps" "$t")
+    fi
+    ratio=$(awk -v a="$o" -v b="$l" 'BEGIN {if (b + 0 > 0) printf "%.2f", a / b; else print "-"}')
+    printf "%-8s %-7s %14s %14s %8s\n" "$name" "$t" "$o" "$l" "$ratio"
+  done
+done
+echo "(sphere-steps per second; ratio > 1: rockclump is faster)"
