@@ -3,6 +3,8 @@
 add_library(clumplib STATIC
   src/Clump.cpp
   src/sphere_sum_mass.cpp
-  src/atomic_write.cpp)
+  src/atomic_write.cpp
+  src/Library.cpp
+  src/library_io.cpp)
 target_include_directories(clumplib PUBLIC include PRIVATE src)
-target_link_libraries(clumplib PUBLIC Eigen3::Eigen)
+target_link_libraries(clumplib PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

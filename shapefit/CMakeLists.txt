@@ -21,6 +21,7 @@ add_library(shapefit STATIC
   src/fit_clump.cpp
   src/mesh_distance.cpp
   src/union_mesh.cpp
+  src/make_template.cpp
   src/vdb.cpp)
 target_include_directories(shapefit PUBLIC include PRIVATE src)
 target_link_libraries(shapefit PUBLIC meshio clumplib Eigen3::Eigen PRIVATE CGAL::CGAL OpenVDB::openvdb ${ROCKCLUMP_NLOPT} TBB::tbb)

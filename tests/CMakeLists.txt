@@ -36,11 +36,13 @@ rockclump_test(test_shapefit
   shapefit/test_real_scan_fits.cpp)
 rockclump_test(test_clumplib
   clumplib/test_sphere_sum_mass.cpp
-  clumplib/test_atomic_write.cpp)
+  clumplib/test_atomic_write.cpp
+  clumplib/test_library_io.cpp)
 rockclump_test(test_tools
   tools/test_inspect_cli.cpp
   tools/test_fit_cli.cpp
-  tools/test_simulate_cli.cpp)
+  tools/test_simulate_cli.cpp
+  tools/test_library_cli.cpp)
 rockclump_test(test_dem
   dem/test_normal_impact.cpp
   dem/test_sliding_and_rolling.cpp

@@ -5,6 +5,7 @@ add_executable(rockclump
   src/cmd_make_rocks.cpp
   src/cmd_fit.cpp
   src/cmd_simulate.cpp
+  src/cmd_library.cpp
   src/json_params.cpp)
 target_include_directories(rockclump PRIVATE src)
 target_link_libraries(rockclump PRIVATE meshio shapefit clumplib dem TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11)

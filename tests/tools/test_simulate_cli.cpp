@@ -166,7 +166,11 @@ TEST(SimulateCli, CheckpointOfAnotherScenarioIsRefused) {
 TEST(SimulateCli, ResultsAreIdenticalForOneAndTwoThreads) {
   testshapes::TempDir d;
   const std::string s = d.write("pile.json", pile_scenario());
-  ASSERT_EQ(testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("t1") + "' --threads 1").exit_code, 0);
-  ASSERT_EQ(testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("t2") + "' --threads 2").exit_code, 0);
+  ASSERT_EQ(testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("t1") + "' --threads 1")
+                .exit_code,
+            0);
+  ASSERT_EQ(testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("t2") + "' --threads 2")
+                .exit_code,
+            0);
   EXPECT_EQ(testshapes::slurp(d.file("t1/bodies.csv")), testshapes::slurp(d.file("t2/bodies.csv")));
 }

@@ -11,5 +11,6 @@ Runner add_inspect(CLI::App& app);
 Runner add_make_rocks(CLI::App& app);
 Runner add_fit(CLI::App& app);
 Runner add_simulate(CLI::App& app);
+Runner add_library(CLI::App& app);
 
 }  // namespace rockclump_cli

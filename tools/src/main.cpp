@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   reg(rockclump_cli::add_make_rocks);
   reg(rockclump_cli::add_fit);
   reg(rockclump_cli::add_simulate);
+  reg(rockclump_cli::add_library);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

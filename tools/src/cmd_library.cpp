@@ -1,0 +1,239 @@
+// rockclump library build PATH... -n 10,35,75 [--unit U] [--density RHO] [-j J] -o LIB.json
+// rockclump library show LIB.json [--json]
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_common.h"
+#include "clumplib/library_io.h"
+#include "commands.h"
+#include "json_params.h"
+#include "meshio/check_mesh.h"
+#include "meshio/load_mesh.h"
+#include "meshio/mesh_error.h"
+#include "shapefit/make_template.h"
+
+namespace rockclump_cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_mesh(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), ::tolower);
+  return e == ".stl" || e == ".ply" || e == ".obj" || e == ".off";
+}
+
+// Folders are searched for mesh files (sorted); files are taken as given.
+std::vector<std::string> expand(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::vector<std::string> in;
+      for (const auto& e : fs::recursive_directory_iterator(p, ec))
+        if (e.is_regular_file() && is_mesh(e.path())) in.push_back(e.path().string());
+      std::sort(in.begin(), in.end());
+      out.insert(out.end(), in.begin(), in.end());
+    } else {
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+std::string fnv_hash(const std::string& path) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
+                static_cast<unsigned long long>(file_fingerprint(path)));
+  return buf;
+}
+
+}  // namespace
+
+Runner add_library(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> paths;
+    std::string spheres = "10,35,75", unit = "mm", out, show_file;
+    double density = 2610;
+    int jobs = 0;
+    bool json = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* lib = app.add_subcommand("library", "Build, show and export clump libraries");
+  lib->require_subcommand(1);
+  CLI::App* build = lib->add_subcommand("build", "Fit every scan in folders/files into a library");
+  build->add_option("paths", a->paths, "scan files or folders")->required();
+  build->add_option("-n,--spheres", a->spheres,
+                    "spheres per clump, comma separated (default 10,35,75)");
+  build->add_option("--unit", a->unit, "unit of the scans: mm, cm or m (default mm)");
+  build->add_option("--density", a->density, "particle density, kg/m3 (default 2610)");
+  build->add_option("-j,--jobs", a->jobs, "parallel fits (default: all cores)");
+  build->add_option("-o,--out", a->out, "library file to write")->required();
+  CLI::App* show =
+      lib->add_subcommand("show", "Print a library's Table 1 and volume error against N");
+  show->add_option("library", a->show_file, "library file")->required();
+  show->add_flag("--json", a->json, "as JSON");
+  return [a, build, show]() -> int {
+    if (show->parsed()) {
+      clumplib::Library L;
+      try {
+        L = clumplib::read_library(a->show_file);
+      } catch (const clumplib::LibraryError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kExitBadInput;
+      }
+      // Volume error against N per class: medians.
+      std::map<std::string, std::map<int, std::vector<double>>> err;
+      for (const auto& t : L.templates)
+        for (const auto& c : t.clumps)
+          err[t.shape_class][c.spheres].push_back(c.clump.metrics.volume_error_pct);
+      auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+      };
+      if (a->json) {
+        nlohmann::json j;
+        for (const auto& [c, s] : L.classes) {
+          j["classes"][c] = {{"percent", 100 * s.fraction},
+                             {"count", s.count},
+                             {"rmin_mm", s.rmin_m * 1e3},
+                             {"rmax_mm", s.rmax_m * 1e3},
+                             {"rave_mm", s.rave_m * 1e3}};
+          for (const auto& [n, v] : err[c])
+            j["volume_error_pct_median"][c][std::to_string(n)] = median(v);
+        }
+        j["templates"] = L.templates.size();
+        j["particle_density_kg_m3"] = L.particle_density_kg_m3;
+        std::cout << j.dump() << "\n";
+        return kExitOk;
+      }
+      std::printf("%zu templates, particle density %g kg/m3\n\n", L.templates.size(),
+                  L.particle_density_kg_m3);
+      std::printf("%-13s %6s %10s %10s %10s\n", "class", "%", "Rmin mm", "Rmax mm", "Rave mm");
+      for (const auto& [c, s] : L.classes)
+        std::printf("%-13s %6.0f %10.1f %10.1f %10.1f\n", c.c_str(), 100 * s.fraction,
+                    s.rmin_m * 1e3, s.rmax_m * 1e3, s.rave_m * 1e3);
+      std::printf("\nmedian volume error (%%) against spheres per clump\n%-13s", "class");
+      for (int n : L.fit.spheres) std::printf(" %8d", n);
+      std::printf("\n");
+      for (const auto& [c, byn] : err) {
+        std::printf("%-13s", c.c_str());
+        for (int n : L.fit.spheres) std::printf(" %+8.2f", byn.count(n) ? median(byn.at(n)) : NAN);
+        std::printf("\n");
+      }
+      return kExitOk;
+    }
+    (void)build;
+    std::vector<int> Ns;
+    try {
+      std::stringstream ss(a->spheres);
+      std::string tok;
+      while (std::getline(ss, tok, ',')) {
+        size_t used = 0;
+        const int n = std::stoi(tok, &used);
+        if (used != tok.size() || n < 1 || n > shapefit::kMaxSpheres)
+          throw std::invalid_argument(tok);
+        Ns.push_back(n);
+      }
+    } catch (const std::exception&) {
+      print_error("-n", "'" + a->spheres + "' is not a list of sphere counts from 1 to 1000",
+                  "e.g. -n 10,35,75");
+      return kExitBadInput;
+    }
+    std::sort(Ns.begin(), Ns.end());
+    Ns.erase(std::unique(Ns.begin(), Ns.end()), Ns.end());
+    if (Ns.empty())
+      return print_error("-n", "no sphere counts given", "e.g. -n 10,35,75"), kExitBadInput;
+    if (!(a->density > 0))
+      return print_error("--density", "must be positive", "rock is about 2600 kg/m3"),
+             kExitBadInput;
+    meshio::Unit unit;
+    try {
+      unit = meshio::parse_unit(a->unit);
+    } catch (const meshio::MeshError& e) {
+      return print_error("--unit", e.what(), e.hint()), kExitBadInput;
+    }
+    const std::vector<std::string> files = expand(a->paths);
+    if (files.empty())
+      return print_error(a->paths[0], "no scan files found", ".stl, .ply, .obj or .off"),
+             kExitBadInput;
+    std::unique_ptr<tbb::global_control> limit;
+    if (a->jobs > 0)
+      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    a->jobs);
+
+    std::vector<std::unique_ptr<clumplib::Template>> done(files.size());
+    std::vector<std::string> errors(files.size());
+    std::atomic<int> finished{0};
+    std::mutex print;
+    const bool tty = isatty(fileno(stderr));
+    shapefit::FitOptions o;
+    o.density_kg_m3 = a->density;
+    tbb::parallel_for(size_t(0), files.size(), [&](size_t i) {
+      try {
+        const meshio::Mesh m = meshio::load_mesh(files[i], unit);
+        meshio::require_solid(meshio::check_mesh(m));
+        done[i] = std::make_unique<clumplib::Template>(
+            shapefit::make_template(m, fs::path(files[i]).stem().string(), files[i],
+                                    fnv_hash(files[i]), meshio::unit_name(unit), Ns, o));
+      } catch (const meshio::MeshError& e) {
+        errors[i] = std::string(e.what()) + (e.hint().empty() ? "" : " (" + e.hint() + ")");
+      } catch (const std::exception& e) {
+        errors[i] = std::string("could not be fitted: ") + e.what();
+      }
+      const int k = ++finished;
+      std::lock_guard<std::mutex> lock(print);
+      if (tty) {
+        const int width = 30, filled = static_cast<int>(width * k / files.size());
+        std::fprintf(stderr, "\r  [%s%s] %d/%zu", std::string(filled, '#').c_str(),
+                     std::string(width - filled, ' ').c_str(), k, files.size());
+      } else {
+        std::fprintf(stderr, "[%d/%zu] %s%s\n", k, files.size(), files[i].c_str(),
+                     errors[i].empty() ? "" : " (failed)");
+      }
+    });
+    if (tty) std::fprintf(stderr, "\n");
+    clumplib::Library L;
+    L.particle_density_kg_m3 = a->density;
+    L.fit.spheres = Ns;
+    L.fit.init = shapefit::init_method_name(o.init.method);
+    L.fit.seed = o.init.seed;
+    L.fit.volume_rel_tol = o.volume_rel_tol;
+    int failed = 0;
+    for (size_t i = 0; i < files.size(); ++i) {
+      if (done[i]) L.templates.push_back(*done[i]);
+      if (!errors[i].empty()) {
+        std::cerr << "error: " << files[i] << ": " << errors[i] << "\n";
+        ++failed;
+      }
+    }
+    L.classes = clumplib::class_statistics(L.templates);
+    if (L.templates.empty()) {
+      print_error(a->out, "not written: no scan could be fitted", "see the errors above");
+      return kExitBadInput;
+    }
+    try {
+      clumplib::write_library(a->out, L);
+    } catch (const clumplib::LibraryError& e) {
+      std::cerr << "error: " << e.what() << " (the previous library, if any, is intact)\n";
+      return kExitBadInput;
+    }
+    std::printf("%zu templates (%d failed) -> %s\n", L.templates.size(), failed, a->out.c_str());
+    return failed ? kExitPartial : kExitOk;
+  };
+}
+
+}  // namespace rockclump_cli
