@@ -42,7 +42,8 @@ rockclump_test(test_tools
   tools/test_inspect_cli.cpp
   tools/test_fit_cli.cpp
   tools/test_simulate_cli.cpp
-  tools/test_library_cli.cpp)
+  tools/test_library_cli.cpp
+  tools/test_run_cli.cpp)
 rockclump_test(test_dem
   dem/test_normal_impact.cpp
   dem/test_sliding_and_rolling.cpp

@@ -20,6 +20,7 @@
 #include "clumplib/library_io.h"
 #include "commands.h"
 #include "json_params.h"
+#include "library_builder.h"
 #include "meshio/check_mesh.h"
 #include "meshio/load_mesh.h"
 #include "meshio/mesh_error.h"
@@ -29,37 +30,6 @@ namespace rockclump_cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool is_mesh(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), ::tolower);
-  return e == ".stl" || e == ".ply" || e == ".obj" || e == ".off";
-}
-
-// Folders are searched for mesh files (sorted); files are taken as given.
-std::vector<std::string> expand(const std::vector<std::string>& paths) {
-  std::vector<std::string> out;
-  for (const std::string& p : paths) {
-    std::error_code ec;
-    if (fs::is_directory(p, ec)) {
-      std::vector<std::string> in;
-      for (const auto& e : fs::recursive_directory_iterator(p, ec))
-        if (e.is_regular_file() && is_mesh(e.path())) in.push_back(e.path().string());
-      std::sort(in.begin(), in.end());
-      out.insert(out.end(), in.begin(), in.end());
-    } else {
-      out.push_back(p);
-    }
-  }
-  return out;
-}
-
-std::string fnv_hash(const std::string& path) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
-                static_cast<unsigned long long>(file_fingerprint(path)));
-  return buf;
-}
 
 }  // namespace
 
@@ -166,7 +136,7 @@ Runner add_library(CLI::App& app) {
     } catch (const meshio::MeshError& e) {
       return print_error("--unit", e.what(), e.hint()), kExitBadInput;
     }
-    const std::vector<std::string> files = expand(a->paths);
+    const std::vector<std::string> files = expand_scan_paths(a->paths);
     if (files.empty())
       return print_error(a->paths[0], "no scan files found", ".stl, .ply, .obj or .off"),
              kExitBadInput;
@@ -175,51 +145,14 @@ Runner add_library(CLI::App& app) {
       limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                     a->jobs);
 
-    std::vector<std::unique_ptr<clumplib::Template>> done(files.size());
-    std::vector<std::string> errors(files.size());
-    std::atomic<int> finished{0};
-    std::mutex print;
-    const bool tty = isatty(fileno(stderr));
-    shapefit::FitOptions o;
-    o.density_kg_m3 = a->density;
-    tbb::parallel_for(size_t(0), files.size(), [&](size_t i) {
-      try {
-        const meshio::Mesh m = meshio::load_mesh(files[i], unit);
-        meshio::require_solid(meshio::check_mesh(m));
-        done[i] = std::make_unique<clumplib::Template>(
-            shapefit::make_template(m, fs::path(files[i]).stem().string(), files[i],
-                                    fnv_hash(files[i]), meshio::unit_name(unit), Ns, o));
-      } catch (const meshio::MeshError& e) {
-        errors[i] = std::string(e.what()) + (e.hint().empty() ? "" : " (" + e.hint() + ")");
-      } catch (const std::exception& e) {
-        errors[i] = std::string("could not be fitted: ") + e.what();
-      }
-      const int k = ++finished;
-      std::lock_guard<std::mutex> lock(print);
-      if (tty) {
-        const int width = 30, filled = static_cast<int>(width * k / files.size());
-        std::fprintf(stderr, "\r  [%s%s] %d/%zu", std::string(filled, '#').c_str(),
-                     std::string(width - filled, ' ').c_str(), k, files.size());
-      } else {
-        std::fprintf(stderr, "[%d/%zu] %s%s\n", k, files.size(), files[i].c_str(),
-                     errors[i].empty() ? "" : " (failed)");
-      }
-    });
-    if (tty) std::fprintf(stderr, "\n");
-    clumplib::Library L;
-    L.particle_density_kg_m3 = a->density;
-    L.fit.spheres = Ns;
-    L.fit.init = shapefit::init_method_name(o.init.method);
-    L.fit.seed = o.init.seed;
-    L.fit.volume_rel_tol = o.volume_rel_tol;
+    std::vector<std::string> errors;
+    clumplib::Library L = build_library(files, unit, Ns, a->density, errors);
     int failed = 0;
-    for (size_t i = 0; i < files.size(); ++i) {
-      if (done[i]) L.templates.push_back(*done[i]);
+    for (size_t i = 0; i < files.size(); ++i)
       if (!errors[i].empty()) {
         std::cerr << "error: " << files[i] << ": " << errors[i] << "\n";
         ++failed;
       }
-    }
     L.classes = clumplib::class_statistics(L.templates);
     if (L.templates.empty()) {
       print_error(a->out, "not written: no scan could be fitted", "see the errors above");

@@ -12,5 +12,6 @@ Runner add_make_rocks(CLI::App& app);
 Runner add_fit(CLI::App& app);
 Runner add_simulate(CLI::App& app);
 Runner add_library(CLI::App& app);
+Runner add_run(CLI::App& app);
 
 }  // namespace rockclump_cli
