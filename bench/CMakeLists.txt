@@ -2,6 +2,8 @@
 # reference's or the reference engine's.
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE meshio shapefit clumplib TBB::tbb)
+# The closed-form test shapes (tests/support) serve the benchmark's simple shapes too.
+target_include_directories(bench_fit PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_fit PRIVATE ROCKCLUMP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE dem clumplib TBB::tbb)

@@ -16,8 +16,10 @@
 #include "meshio/decimate_mesh.h"
 #include "meshio/load_mesh.h"
 #include "meshio/mass_properties.h"
+#include "meshio/subdivide_mesh.h"
 #include "shapefit/fit_clump.h"
 #include "shapefit/shape_descriptors.h"
+#include "support/shapes.h"
 
 namespace fs = std::filesystem;
 
@@ -117,90 +119,18 @@ int main(int argc, char** argv) {
   // distance-transform method): net volume error -12 to -22 % at N = 10, -7 to -15 % at 35,
   // -1 to -6 % at 75, with the spheres inside the shape (missing + excess close to |net|).
   {
-    meshio::Mesh sphere6;  // icosphere, 5 subdivisions
-    {
-      const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-      std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                        {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                        {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-      std::vector<Eigen::Vector3i> f = {
-          {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-          {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-          {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-      for (auto& p : v) p.normalize();
-      for (int l = 0; l < 5; ++l) {
-        std::map<std::pair<int, int>, int> mid;
-        auto midpoint = [&](int a, int b) {
-          auto key = std::minmax(a, b);
-          auto it = mid.find(key);
-          if (it != mid.end()) return it->second;
-          v.push_back((v[a] + v[b]).normalized());
-          return mid[key] = static_cast<int>(v.size()) - 1;
-        };
-        std::vector<Eigen::Vector3i> g;
-        for (const auto& tri : f) {
-          const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
-                    c = midpoint(tri[2], tri[0]);
-          g.push_back({tri[0], a, c});
-          g.push_back({tri[1], b, a});
-          g.push_back({tri[2], c, b});
-          g.push_back({a, b, c});
-        }
-        f = g;
-      }
-      sphere6.V.resize(static_cast<int>(v.size()), 3);
-      for (size_t i = 0; i < v.size(); ++i) sphere6.V.row(i) = v[i];
-      sphere6.F.resize(static_cast<int>(f.size()), 3);
-      for (size_t i = 0; i < f.size(); ++i) sphere6.F.row(i) = f[i];
-    }
+    const meshio::Mesh sphere6 = testshapes::icosphere(1.0, 5);
     auto scaled = [](meshio::Mesh m, Eigen::Vector3d a) {
       for (int i = 0; i < m.V.rows(); ++i) m.V.row(i) = m.V.row(i).cwiseProduct(a.transpose());
       return m;
     };
-    // Octahedron and cube, their faces split so the fit sees the faces (as scans do).
-    auto subdivided = [](meshio::Mesh m, int levels) {
-      for (int l = 0; l < levels; ++l) {
-        std::map<std::pair<int, int>, int> mid;
-        std::vector<Eigen::Vector3d> v;
-        for (int i = 0; i < m.V.rows(); ++i) v.push_back(m.V.row(i).transpose());
-        auto midpoint = [&](int a, int b) {
-          auto key = std::minmax(a, b);
-          auto it = mid.find(key);
-          if (it != mid.end()) return it->second;
-          v.push_back(0.5 * (v[a] + v[b]));
-          return mid[key] = static_cast<int>(v.size()) - 1;
-        };
-        meshio::Mesh o;
-        o.F.resize(4 * m.F.rows(), 3);
-        for (int f = 0; f < m.F.rows(); ++f) {
-          const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-          const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-          o.F.row(4 * f) << a, ab, ca;
-          o.F.row(4 * f + 1) << b, bc, ab;
-          o.F.row(4 * f + 2) << c, ca, bc;
-          o.F.row(4 * f + 3) << ab, bc, ca;
-        }
-        o.V.resize(static_cast<int>(v.size()), 3);
-        for (size_t i = 0; i < v.size(); ++i) o.V.row(i) = v[i].transpose();
-        m = o;
-      }
-      return m;
-    };
-    meshio::Mesh octa, cube;
-    octa.V.resize(6, 3);
-    octa.V << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
-    octa.F.resize(8, 3);
-    octa.F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
-    cube.V.resize(8, 3);
-    for (int i = 0; i < 8; ++i)
-      cube.V.row(i) << (i & 1 ? 1 : -1), (i & 2 ? 1 : -1), (i & 4 ? 1 : -1);
-    cube.F.resize(12, 3);
-    cube.F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
-        6, 1, 3, 5, 3, 7, 5;
+    // Octahedron and cube with their faces split, so the fit sees the faces (as scans do).
+    const meshio::Mesh octa = meshio::subdivide_mesh(testshapes::octahedron(1.0), 5);
+    const meshio::Mesh cube = meshio::subdivide_mesh(testshapes::box(2, 2, 2), 5);
     const std::vector<std::pair<std::string, meshio::Mesh>> shapes = {
         {"ellipsoid 1:0.75:0.5", scaled(sphere6, Eigen::Vector3d(0.02, 0.015, 0.01))},
-        {"octahedron", scaled(subdivided(octa, 5), Eigen::Vector3d::Constant(0.02))},
-        {"cube", scaled(subdivided(cube, 5), Eigen::Vector3d::Constant(0.01))}};
+        {"octahedron", scaled(octa, Eigen::Vector3d::Constant(0.02))},
+        {"cube", scaled(cube, Eigen::Vector3d::Constant(0.01))}};
     std::printf(
         "\nSimple shapes (CLUMP distance transform: net -12..-22 %% at N=10, -7..-15 %% at 35, "
         "-1..-6 %% at 75)\n");

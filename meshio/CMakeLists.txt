@@ -10,6 +10,7 @@ add_library(meshio STATIC
   src/mass_properties.cpp
   src/oriented_bounding_box.cpp
   src/cgal_mesh.cpp
-  src/make_rock.cpp)
+  src/make_rock.cpp
+  src/subdivide_mesh.cpp)
 target_include_directories(meshio PUBLIC include PRIVATE src)
 target_link_libraries(meshio PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL assimp::assimp)

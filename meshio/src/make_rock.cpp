@@ -7,33 +7,17 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <vector>
 
 #include "cgal_mesh.h"
 #include "meshio/mass_properties.h"
 #include "meshio/mesh_error.h"
+#include "meshio/splitmix64.h"
+#include "meshio/subdivide_mesh.h"
 
 namespace meshio {
 namespace {
-
-// SplitMix64: a small portable generator, so the default rocks are the same on every machine
-// (std:: distributions are not specified bit for bit).
-struct Rng {
-  uint64_t s;
-  uint64_t next() {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double normal() {
-    const double u = std::max(uniform(), 1e-300), v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-  }
-};
 
 // CGAL's hull comes out in an order that depends on its internal random state; sorting the
 // vertices and faces makes the rock a function of the seed alone.
@@ -61,33 +45,6 @@ Mesh canonical_order(const Mesh& m) {
   return o;
 }
 
-// 1-to-4 split of every triangle at its edge midpoints; planar, so the solid is unchanged.
-Mesh subdivide(const Mesh& m) {
-  std::map<std::pair<int, int>, int> mid;
-  std::vector<Eigen::Vector3d> v;
-  for (int i = 0; i < m.V.rows(); ++i) v.push_back(m.V.row(i).transpose());
-  auto midpoint = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    auto it = mid.find(key);
-    if (it != mid.end()) return it->second;
-    v.push_back(0.5 * (v[a] + v[b]));
-    return mid[key] = static_cast<int>(v.size()) - 1;
-  };
-  Mesh o;
-  o.F.resize(4 * m.F.rows(), 3);
-  for (int f = 0; f < m.F.rows(); ++f) {
-    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-    o.F.row(4 * f) << a, ab, ca;
-    o.F.row(4 * f + 1) << b, bc, ab;
-    o.F.row(4 * f + 2) << c, ca, bc;
-    o.F.row(4 * f + 3) << ab, bc, ca;
-  }
-  o.V.resize(static_cast<int>(v.size()), 3);
-  for (size_t i = 0; i < v.size(); ++i) o.V.row(i) = v[i].transpose();
-  return o;
-}
-
 }  // namespace
 
 Mesh make_rock(const RockShape& shape, uint64_t seed) {
@@ -96,7 +53,7 @@ Mesh make_rock(const RockShape& shape, uint64_t seed) {
   if (!(shape.equivalent_diameter_m > 0) || shape.hull_points < 8 || shape.subdivisions < 0 ||
       shape.subdivisions > 6)
     throw MeshError("rock needs a positive size and at least 8 hull points", "check the shape");
-  Rng rng{seed};
+  SplitMix64 rng{seed};
   const Eigen::Vector3d axes(1.0, shape.elongation, shape.elongation * shape.flatness);
   // Random orientation from a random unit quaternion.
   Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
@@ -113,7 +70,7 @@ Mesh make_rock(const RockShape& shape, uint64_t seed) {
   detail::SurfaceMesh hull;
   CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
   Mesh m = canonical_order(detail::from_surface_mesh(hull));
-  for (int k = 0; k < shape.subdivisions; ++k) m = subdivide(m);
+  m = subdivide_mesh(m, shape.subdivisions);
   const MassProperties mp = mass_properties(m);
   const double scale = shape.equivalent_diameter_m / mp.equivalent_diameter_m;
   for (int i = 0; i < m.V.rows(); ++i)

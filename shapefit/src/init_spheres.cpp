@@ -1,23 +1,13 @@
 #include "shapefit/init_spheres.h"
 
+#include "meshio/splitmix64.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace shapefit {
 namespace {
-
-// SplitMix64, as in meshio: portable, so a seed means the same clump everywhere.
-struct Rng {
-  uint64_t s;
-  uint64_t next() {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
 
 struct InteriorVoxel {
   Eigen::Vector3d centre;
@@ -57,7 +47,7 @@ std::vector<clumplib::Sphere> init_spheres(const MeshDistance& dist, int n, cons
   std::vector<clumplib::Sphere> out;
   if (o.method == InitMethod::random) {
     // Seeded uniform centres in the interior voxels' cells, each sphere the largest there.
-    Rng rng{o.seed};
+    meshio::SplitMix64 rng{o.seed};
     for (int i = 0; i < n; ++i) {
       const InteriorVoxel& v = vox[rng.next() % vox.size()];
       const Eigen::Vector3d jitter(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);

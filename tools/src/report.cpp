@@ -143,7 +143,7 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
        "auto;color:#222}table{border-collapse:collapse;margin:1em 0}"
        "td,th{border:1px solid #bbb;padding:.3em "
        ".7em;text-align:right}th{background:#eee}td:first-child{text-align:left}"
-       ".todo{color:#a40}</style></head><body>\n";
+       ".notyet{color:#a40}</style></head><body>\n";
   h << "<h1>rockclump report</h1>\n<p>" << lib.templates.size() << " clump templates from "
     << inspect.size() << " scans; particle density " << lib.particle_density_kg_m3
     << " kg/m<sup>3</sup>.</p>\n";
@@ -170,7 +170,8 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
   if (!png_b64.empty())
     h << "<img alt='volume error against N' src='data:image/png;base64," << png_b64 << "'>\n";
   else
-    h << "<p class='todo'>gnuplot was not available: the plot is missing (the table below has its "
+    h << "<p class='notyet'>gnuplot was not available: the plot is missing (the table below has "
+         "its "
          "numbers).</p>\n";
   h << "<table id='volume_error'><tr><th>class</th><th>N</th><th>median volume error %</th>"
        "<th>median missing + excess %</th></tr>\n";
@@ -190,7 +191,7 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
           << "</code>: " << esc(r["error"].get<std::string>()) << "</li>\n";
   if (!bad.str().empty())
     h << "<h2>Scans that could not be used</h2>\n<ul>" << bad.str() << "</ul>\n";
-  h << "<h2 class='todo'>Not yet in this version</h2>\n<p class='todo'>Exports to LIGGGHTS, "
+  h << "<h2 class='notyet'>Not yet in this version</h2>\n<p class='notyet'>Exports to LIGGGHTS, "
        "LAMMPS, Yade, PFC3D and VTK; "
        "pictures of scans beside their clumps; the virtual lab tests (fill, repose, compression, "
        "wall friction, hopper, "
