@@ -5,6 +5,7 @@ add_library(dem STATIC
   src/world.cpp
   src/sphere_body.cpp
   src/scenario.cpp
+  src/insert_clumps.cpp
   src/checkpoint.cpp
   src/output.cpp
   src/contact/registry.cpp

@@ -3,8 +3,10 @@
 #include <cmath>
 #include <sstream>
 
+#include "clumplib/library_io.h"
 #include "clumplib/sphere_sum_mass.h"
 #include "dem/dem_error.h"
+#include "dem/insert_clumps.h"
 #include "dem/sphere_body.h"
 
 namespace dem {
@@ -195,6 +197,38 @@ Scenario build_scenario(const Params& p) {
     for (const Params* w : p.dicts("walls")) sc.world->add_wall(read_wall(*w));
   if (p.has("bodies"))
     for (const Params* b : p.dicts("bodies")) sc.world->add_body(read_body(*b));
+  if (p.has("insert"))
+    for (const Params* in : p.dicts("insert")) {
+      InsertSpec is;
+      const std::string file = in->text("library");
+      clumplib::Library lib;
+      try {
+        lib = clumplib::read_library(file);
+      } catch (const clumplib::LibraryError& e) {
+        throw DemError(in->where_of("library") + ": " + e.what(),
+                       "build it with rockclump library build");
+      }
+      is.spheres_per_clump = static_cast<int>(in->number("spheres_per_clump", 10));
+      try {
+        is.mass_model = clumplib::parse_mass_model(in->text("mass_model", "mesh"));
+      } catch (const std::invalid_argument& e) {
+        throw DemError(in->where_of("mass_model") + ": " + e.what(), "");
+      }
+      is.count = static_cast<int>(in->number("count", 0));
+      is.mass_kg = in->number("mass_kg", 0);
+      is.region_min_m = vec3(*in, "region_min_m");
+      is.region_max_m = vec3(*in, "region_max_m");
+      is.seed = static_cast<uint64_t>(in->number("seed", 1));
+      const double rho = in->number("particle_density_kg_m3", lib.particle_density_kg_m3);
+      if (!(rho > 0))
+        throw DemError(in->where_of("particle_density_kg_m3") + ": must be positive", "");
+      is.density_scale = rho / lib.particle_density_kg_m3;
+      try {
+        insert_clumps(*sc.world, lib, is);
+      } catch (const DemError& e) {
+        throw DemError(in->where() + ": " + e.what(), e.hint());
+      }
+    }
   if (sc.world->bodies().empty())
     throw DemError(p.where() + ": the scenario has no bodies", "add \"bodies\"");
   if (const Params* o = p.dict_or_null("output")) {

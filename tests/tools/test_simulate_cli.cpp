@@ -174,3 +174,44 @@ TEST(SimulateCli, ResultsAreIdenticalForOneAndTwoThreads) {
             0);
   EXPECT_EQ(testshapes::slurp(d.file("t1/bodies.csv")), testshapes::slurp(d.file("t2/bodies.csv")));
 }
+
+TEST(SimulateCli, ClumpsFromALibraryAreInsertedByCountInTheRegionAndSettle) {
+  testshapes::TempDir d;
+  const std::string rocks = std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/";
+  ASSERT_EQ(testshapes::run_rockclump("library build '" + rocks + "rock_01_equant.stl' '" + rocks +
+                                      "rock_30_flat.stl' -n 5 -o '" + d.file("lib.json") + "'")
+                .exit_code,
+            0);
+  nlohmann::json j = {
+      {"duration_s", 0.05},
+      {"contact",
+       {{"normal", "linear"},
+        {"kn_N_m", 5e4},
+        {"ks_N_m", 5e4},
+        {"friction", 0.5},
+        {"damping_ratio", 0.3}}},
+      {"walls",
+       {{{"type", "box"}, {"min_m", {0, 0, 0}}, {"max_m", {0.3, 0.3, 0.6}}, {"friction", 0.5}}}},
+      {"insert",
+       {{{"library", d.file("lib.json")},
+         {"spheres_per_clump", 5},
+         {"mass_model", "mesh"},
+         {"count", 30},
+         {"region_min_m", {0, 0, 0.01}},
+         {"region_max_m", {0.3, 0.3, 0.6}},
+         {"seed", 3}}}},
+      {"output", {{"interval_s", 0.01}}}};
+  const std::string s = d.write("insert.json", j.dump());
+  const auto r = testshapes::run_rockclump("simulate '" + s + "' -o '" + d.file("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto sum = nlohmann::json::parse(testshapes::slurp(d.file("out/summary.json")));
+  EXPECT_EQ(sum["bodies"], 30);
+  EXPECT_EQ(sum["spheres"], 150);
+  // A library without that N is a clear error naming the insert entry.
+  j["insert"][0]["spheres_per_clump"] = 7;
+  const std::string bad = d.write("bad.json", j.dump());
+  const auto e = testshapes::run_rockclump("simulate '" + bad + "' -o '" + d.file("o2") + "'");
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("/insert/0: the library has no clumps of 7 spheres"), std::string::npos)
+      << e.err;
+}

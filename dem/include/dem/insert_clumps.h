@@ -1,0 +1,29 @@
+// Insert clumps from a library into a region: seeded random positions (no two bounding spheres
+// overlapping, none crossing the region's sides) and random orientations, by count or by mass.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "clumplib/Library.h"
+#include "dem/world.h"
+
+namespace dem {
+
+struct InsertSpec {
+  int spheres_per_clump = 10;
+  clumplib::MassModelKind mass_model = clumplib::MassModelKind::mesh;
+  int count = 0;       // clumps to insert, or
+  double mass_kg = 0;  // total mass to insert (used when count is 0)
+  Eigen::Vector3d region_min_m = Eigen::Vector3d::Zero(), region_max_m = Eigen::Vector3d::Zero();
+  uint64_t seed = 1;
+  double density_scale = 1.0;  // particle density / the library's (calibration varies it)
+  int max_attempts_per_clump = 2000;
+};
+
+// Templates are drawn in proportion to their class fractions (each template equally likely, as
+// the library's fractions are counts of its templates). Returns the bodies added. Throws DemError
+// when the library has no clump of that N, or the region is too full to place them.
+std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const InsertSpec& spec);
+
+}  // namespace dem

@@ -1,0 +1,85 @@
+#include "dem/insert_clumps.h"
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "dem/dem_error.h"
+
+namespace dem {
+namespace {
+
+// std::mt19937_64's sequence is fixed by the C++ standard (its distributions are not): the
+// same insertion on every machine for a seed.
+struct Rng {
+  std::mt19937_64 g;
+  uint64_t next() { return g(); }
+  double uniform() { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+};
+
+}  // namespace
+
+std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const InsertSpec& s) {
+  std::vector<const clumplib::TemplateClump*> pool;
+  for (const auto& t : lib.templates)
+    if (const auto* c = t.with_spheres(s.spheres_per_clump)) pool.push_back(c);
+  if (pool.empty())
+    throw DemError(
+        "the library has no clumps of " + std::to_string(s.spheres_per_clump) + " spheres",
+        "build it with -n " + std::to_string(s.spheres_per_clump));
+  if (s.count <= 0 && !(s.mass_kg > 0))
+    throw DemError("insert needs a count or a mass", "e.g. \"count\": 200");
+  if (!((s.region_max_m - s.region_min_m).array() > 0).all())
+    throw DemError("the insertion region is empty", "region_max_m must exceed region_min_m");
+  Rng rng{std::mt19937_64(s.seed)};
+  struct Placed {
+    Eigen::Vector3d c;
+    double r;
+  };
+  std::vector<Placed> placed;
+  std::vector<int> bodies;
+  double mass = 0;
+  for (int n = 0; s.count > 0 ? n < s.count : mass < s.mass_kg; ++n) {
+    const clumplib::TemplateClump& tc = *pool[rng.next() % pool.size()];
+    const clumplib::MassModel& mm = tc.clump.mass(s.mass_model);
+    double rb = 0;
+    for (const auto& sp : tc.clump.spheres)
+      rb = std::max(rb, (sp.centre_m - mm.centre_of_mass_m).norm() + sp.radius_m);
+    bool ok = false;
+    Eigen::Vector3d at;
+    for (int a = 0; a < s.max_attempts_per_clump && !ok; ++a) {
+      for (int d = 0; d < 3; ++d)
+        at[d] = s.region_min_m[d] + rb +
+                rng.uniform() * (s.region_max_m[d] - s.region_min_m[d] - 2 * rb);
+      ok = ((s.region_max_m - s.region_min_m).array() > 2 * rb).all();
+      for (const Placed& p : placed)
+        if (ok && (p.c - at).squaredNorm() < (p.r + rb) * (p.r + rb)) ok = false;
+    }
+    if (!ok) {
+      std::ostringstream m;
+      m << "could place only " << placed.size() << " clumps in the insertion region";
+      throw DemError(
+          m.str(),
+          "enlarge the region (a loose pour needs about 3 times the bulk volume) or insert fewer");
+    }
+    // Uniform random rotation (Shoemake 1992).
+    const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+    const Eigen::Quaterniond q(
+        std::sqrt(u1) * std::cos(2 * M_PI * u3), std::sqrt(1 - u1) * std::sin(2 * M_PI * u2),
+        std::sqrt(1 - u1) * std::cos(2 * M_PI * u2), std::sqrt(u1) * std::sin(2 * M_PI * u3));
+    BodySpec b;
+    b.spheres = tc.clump.spheres;
+    b.mass = mm;
+    b.mass.mass_kg *= s.density_scale;
+    b.mass.inertia_kgm2 *= s.density_scale;
+    b.orientation = q.normalized();
+    // Put the centre of mass at `at`.
+    b.position_m = at - b.orientation * mm.centre_of_mass_m;
+    bodies.push_back(world.add_body(b));
+    placed.push_back({at, rb});
+    mass += b.mass.mass_kg;
+  }
+  return bodies;
+}
+
+}  // namespace dem
