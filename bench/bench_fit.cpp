@@ -19,20 +19,12 @@
 #include "meshio/subdivide_mesh.h"
 #include "shapefit/fit_clump.h"
 #include "shapefit/shape_descriptors.h"
+#include "support/real_scans.h"
 #include "support/shapes.h"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-meshio::Unit unit_of(const fs::path& p) {
-  const std::string n = p.filename().string();
-  if (p.parent_path().filename() == "augmented-stacking-quarry-stones")
-    return (n == "low_res_E34.ply" || n == "remeshed_high_res_A0.ply") ? meshio::Unit::mm
-                                                                       : meshio::Unit::m;
-  const int id = std::stoi(n.substr(6, 3));
-  return (id >= 174 && id <= 178) ? meshio::Unit::m : meshio::Unit::cm;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -55,19 +47,14 @@ int main(int argc, char** argv) {
   std::vector<int> Ns;
   for (int i = 1; i < argc; ++i) Ns.push_back(std::stoi(argv[i]));
   if (Ns.empty()) Ns = {10, 35, 75};
-  const fs::path root = fs::path(ROCKCLUMP_SHARED_DIR) / "scans";
-  std::vector<fs::path> files;
-  for (const auto& set : fs::directory_iterator(root))
-    for (const auto& f : fs::directory_iterator(set.path()))
-      if (f.path().extension() == ".ply" || f.path().extension() == ".obj")
-        files.push_back(f.path());
-  std::sort(files.begin(), files.end());
-
+  const fs::path root = fs::path(testshapes::shared_dir()) / "scans";
+  std::vector<testshapes::RealScan> files = testshapes::real_scans();
   if (speed_only) files.clear();
   std::vector<Row> rows;
   std::map<std::string, int> class_count;
-  for (const auto& f : files) {
-    const meshio::Mesh mesh = meshio::load_mesh(f.string(), unit_of(f));
+  for (const auto& scan : files) {
+    const fs::path f = scan.path;
+    const meshio::Mesh mesh = meshio::load_mesh(scan.path, scan.unit);
     const auto mp = meshio::mass_properties(mesh);
     const std::string cls =
         shapefit::shape_class_name(shapefit::shape_descriptors(mesh, mp).shape_class);

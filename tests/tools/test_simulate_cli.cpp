@@ -25,15 +25,19 @@ const char* kBounce = R"({"time_step_s": 1e-6, "duration_s": 0.02, "gravity_m_s2
  "output": {"interval_s": 1e-4}})";
 
 // A small pile of clumps in a box: enough contacts for the shear history to matter on resume.
+// The contact law of the small test piles.
+nlohmann::json pile_contact() {
+  return {{"normal", "linear"},
+          {"kn_N_m", 5e4},
+          {"ks_N_m", 5e4},
+          {"friction", 0.5},
+          {"damping_ratio", 0.3}};
+}
+
 std::string pile_scenario() {
   nlohmann::json j = {
       {"duration_s", 0.4},
-      {"contact",
-       {{"normal", "linear"},
-        {"kn_N_m", 5e4},
-        {"ks_N_m", 5e4},
-        {"friction", 0.5},
-        {"damping_ratio", 0.3}}},
+      {"contact", pile_contact()},
       {"walls",
        {{{"type", "box"}, {"min_m", {0, 0, 0}}, {"max_m", {0.06, 0.06, 0.2}}, {"friction", 0.4}}}},
       {"output", {{"interval_s", 5e-3}, {"checkpoint_interval_s", 0.01}}}};
@@ -184,12 +188,7 @@ TEST(SimulateCli, ClumpsFromALibraryAreInsertedByCountInTheRegionAndSettle) {
             0);
   nlohmann::json j = {
       {"duration_s", 0.05},
-      {"contact",
-       {{"normal", "linear"},
-        {"kn_N_m", 5e4},
-        {"ks_N_m", 5e4},
-        {"friction", 0.5},
-        {"damping_ratio", 0.3}}},
+      {"contact", pile_contact()},
       {"walls",
        {{{"type", "box"}, {"min_m", {0, 0, 0}}, {"max_m", {0.3, 0.3, 0.6}}, {"friction", 0.5}}}},
       {"insert",

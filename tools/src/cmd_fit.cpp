@@ -9,6 +9,7 @@
 #include "cli_common.h"
 #include "clumplib/atomic_write.h"
 #include "commands.h"
+#include "json_params.h"
 #include "meshio/check_mesh.h"
 #include "meshio/load_mesh.h"
 #include "meshio/mass_properties.h"
@@ -19,11 +20,6 @@
 
 namespace rockclump_cli {
 namespace {
-
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
-nlohmann::json mat(const Eigen::Matrix3d& m) {
-  return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
-}
 
 struct FitArgs {
   std::string file, unit = "mm", init = "random", out;
@@ -119,7 +115,8 @@ Runner add_fit(CLI::App& app) {
       body.push_back({s.centre_m.x(), s.centre_m.y(), s.centre_m.z(), s.radius_m});
     j["spheres_m"] = scan;
     j["body_spheres_m"] = body;
-    j["body_to_scan"] = {{"rotation", mat(c.rotation)}, {"translation_m", vec(c.translation_m)}};
+    j["body_to_scan"] = {{"rotation", json_mat(c.rotation)},
+                         {"translation_m", json_vec(c.translation_m)}};
     const auto& m = c.metrics;
     j["volume_error_pct"] = m.volume_error_pct;
     j["missing_volume_pct"] = m.missing_volume_pct;
@@ -137,8 +134,8 @@ Runner add_fit(CLI::App& app) {
       // Reported in the scan's coordinates, like spheres_m.
       j["mass_models"][clumplib::mass_model_name(k)] = {
           {"mass_kg", mm.mass_kg},
-          {"centre_of_mass_m", vec(c.rotation * mm.centre_of_mass_m + c.translation_m)},
-          {"inertia_kgm2", mat(c.rotation * mm.inertia_kgm2 * c.rotation.transpose())}};
+          {"centre_of_mass_m", json_vec(c.rotation * mm.centre_of_mass_m + c.translation_m)},
+          {"inertia_kgm2", json_mat(c.rotation * mm.inertia_kgm2 * c.rotation.transpose())}};
     }
     j["shape_class"] =
         shapefit::shape_class_name(shapefit::shape_descriptors(mesh, mp).shape_class);

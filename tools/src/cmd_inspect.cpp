@@ -9,6 +9,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "json_params.h"
 #include "meshio/check_mesh.h"
 #include "meshio/decimate_mesh.h"
 #include "meshio/load_mesh.h"
@@ -28,11 +29,6 @@ struct InspectArgs {
   bool json = false;
   int decimate = 0;
 };
-
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
-nlohmann::json mat(const Eigen::Matrix3d& m) {
-  return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
-}
 
 nlohmann::json inspect_one(const std::string& file, const InspectArgs& a, meshio::Unit unit) {
   meshio::Mesh mesh = meshio::load_mesh(file, unit);
@@ -82,15 +78,15 @@ nlohmann::json inspect_one(const std::string& file, const InspectArgs& a, meshio
   j["degenerate_faces"] = checks.degenerate_faces;
   j["volume_m3"] = mp.volume_m3;
   j["area_m2"] = mp.area_m2;
-  j["centroid_m"] = vec(mp.centroid_m);
-  j["inertia_per_density_m5"] = mat(mp.inertia_per_density_m5);
-  j["principal_moments_per_density_m5"] = vec(mp.principal_moments_per_density_m5);
-  j["principal_axes"] = mat(mp.principal_axes);
-  j["principal_dims_m"] = vec(mp.principal_dims_m);
+  j["centroid_m"] = json_vec(mp.centroid_m);
+  j["inertia_per_density_m5"] = json_mat(mp.inertia_per_density_m5);
+  j["principal_moments_per_density_m5"] = json_vec(mp.principal_moments_per_density_m5);
+  j["principal_axes"] = json_mat(mp.principal_axes);
+  j["principal_dims_m"] = json_vec(mp.principal_dims_m);
   j["equivalent_diameter_m"] = mp.equivalent_diameter_m;
-  j["obb_dims_m"] = vec(obb.dims_m);
-  j["obb_axes"] = mat(obb.axes);
-  j["obb_centre_m"] = vec(obb.centre_m);
+  j["obb_dims_m"] = json_vec(obb.dims_m);
+  j["obb_axes"] = json_mat(obb.axes);
+  j["obb_centre_m"] = json_vec(obb.centre_m);
   j["elongation"] = d.elongation;
   j["flatness"] = d.flatness;
   j["sphericity"] = d.sphericity;

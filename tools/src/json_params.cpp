@@ -66,6 +66,11 @@ nlohmann::json read_json_file(const std::string& path) {
   }
 }
 
+nlohmann::json json_vec(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
+nlohmann::json json_mat(const Eigen::Matrix3d& m) {
+  return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
+}
+
 uint64_t file_fingerprint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   uint64_t h = 1469598103934665603ull;

@@ -1,5 +1,6 @@
 // JSON to dem::Params: every value remembers where it came from ("FILE: /contact/kn_N_m").
 #pragma once
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,6 +14,10 @@ dem::Params json_to_params(const nlohmann::json& j, const std::string& where);
 
 // Reads a JSON file; throws dem::DemError with `FILE: line L, column C: ...` for invalid JSON.
 nlohmann::json read_json_file(const std::string& path);
+
+// Eigen values as JSON lists: [x, y, z] and [[row], [row], [row]].
+nlohmann::json json_vec(const Eigen::Vector3d& v);
+nlohmann::json json_mat(const Eigen::Matrix3d& m);
 
 // FNV-1a of a file's bytes (0 if unreadable).
 uint64_t file_fingerprint(const std::string& path);
