@@ -5,6 +5,14 @@ add_library(clumplib STATIC
   src/sphere_sum_mass.cpp
   src/atomic_write.cpp
   src/Library.cpp
-  src/library_io.cpp)
+  src/library_io.cpp
+  src/centred_body.cpp
+  src/point_masses.cpp
+  src/export_library.cpp
+  src/export_liggghts.cpp
+  src/export_lammps.cpp
+  src/export_yade.cpp
+  src/export_pfc3d.cpp
+  src/export_vtk.cpp)
 target_include_directories(clumplib PUBLIC include PRIVATE src)
 target_link_libraries(clumplib PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

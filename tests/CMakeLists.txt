@@ -37,12 +37,16 @@ rockclump_test(test_shapefit
 rockclump_test(test_clumplib
   clumplib/test_sphere_sum_mass.cpp
   clumplib/test_atomic_write.cpp
-  clumplib/test_library_io.cpp)
+  clumplib/test_library_io.cpp
+  clumplib/test_centred_body.cpp
+  clumplib/test_point_masses.cpp
+  clumplib/test_export_library.cpp)
 rockclump_test(test_tools
   tools/test_inspect_cli.cpp
   tools/test_fit_cli.cpp
   tools/test_simulate_cli.cpp
   tools/test_library_cli.cpp
+  tools/test_export_engines.cpp
   tools/test_run_cli.cpp)
 rockclump_test(test_dem
   dem/test_normal_impact.cpp

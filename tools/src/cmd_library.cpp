@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "cli_common.h"
+#include "clumplib/export_library.h"
 #include "clumplib/library_io.h"
 #include "commands.h"
 #include "json_params.h"
@@ -31,6 +32,67 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The scan behind a template, for the VTK export's rock surfaces; missing scans are skipped
+// with a note, since the spheres alone are still useful.
+void attach_meshes(const clumplib::Library& L, clumplib::ExportOptions& opt) {
+  for (const auto& t : L.templates) {
+    try {
+      const meshio::Mesh m = meshio::load_mesh(t.source, meshio::parse_unit(t.unit));
+      clumplib::SourceMesh sm;
+      for (Eigen::Index i = 0; i < m.V.rows(); ++i) sm.vertices_m.push_back(m.V.row(i).transpose());
+      for (Eigen::Index i = 0; i < m.F.rows(); ++i)
+        sm.triangles.push_back({m.F(i, 0), m.F(i, 1), m.F(i, 2)});
+      opt.meshes[t.name] = std::move(sm);
+    } catch (const meshio::MeshError& e) {
+      std::cerr << "note: " << t.source << ": source mesh not exported: " << e.what() << "\n";
+    }
+  }
+}
+
+int export_library_command(const std::string& file, const std::string& target, int n,
+                           const std::string& mass_model, int pour, const std::string& out) {
+  clumplib::ExportOptions opt;
+  clumplib::ExportTarget to;
+  try {
+    to = clumplib::parse_export_target(target);
+  } catch (const std::invalid_argument& e) {
+    return print_error("--to", e.what(), ""), kExitBadInput;
+  }
+  try {
+    opt.mass_model = clumplib::parse_mass_model(mass_model);
+  } catch (const std::invalid_argument& e) {
+    return print_error("--mass-model", e.what(), ""), kExitBadInput;
+  }
+  if (n < 1)
+    return print_error("-n", "must be at least 1", "one of the library's N"), kExitBadInput;
+  if (pour < 1) return print_error("--pour", "must be at least 1", ""), kExitBadInput;
+  opt.spheres = n;
+  opt.pour_count = pour;
+  clumplib::Library L;
+  try {
+    L = clumplib::read_library(file);
+  } catch (const clumplib::LibraryError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (to == clumplib::ExportTarget::vtk) attach_meshes(L, opt);
+  std::vector<clumplib::ExportedFile> files;
+  try {
+    files = clumplib::export_library(L, to, opt);
+  } catch (const clumplib::ExportError& e) {
+    return print_error(file, e.what(), "see rockclump library show"), kExitBadInput;
+  }
+  try {
+    clumplib::write_export(out, files);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::printf("%zu files for %s (%zu templates, %d spheres, mass model %s) -> %s\n", files.size(),
+              target.c_str(), L.templates.size(), n, mass_model.c_str(), out.c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 Runner add_library(CLI::App& app) {
@@ -40,6 +102,8 @@ Runner add_library(CLI::App& app) {
     double density = 2610;
     int jobs = 0;
     bool json = false;
+    std::string export_file, target, mass_model = "mesh";
+    int export_n = 10, pour = 100;
   };
   auto a = std::make_shared<Args>();
   CLI::App* lib = app.add_subcommand("library", "Build, show and export clump libraries");
@@ -56,7 +120,18 @@ Runner add_library(CLI::App& app) {
       lib->add_subcommand("show", "Print a library's Table 1 and volume error against N");
   show->add_option("library", a->show_file, "library file")->required();
   show->add_flag("--json", a->json, "as JSON");
-  return [a, build, show]() -> int {
+  CLI::App* exp = lib->add_subcommand(
+      "export", "Write the library's N-sphere clumps for LIGGGHTS, LAMMPS, Yade, PFC3D or VTK");
+  exp->add_option("library", a->export_file, "library file")->required();
+  exp->add_option("--to", a->target, "liggghts, lammps, yade, pfc3d or vtk")->required();
+  exp->add_option("-n,--spheres", a->export_n, "spheres per clump: one N of the library");
+  exp->add_option("--mass-model", a->mass_model, "uncorrected, union or mesh (default mesh)");
+  exp->add_option("--pour", a->pour, "clumps in the example pour (default 100)");
+  exp->add_option("-o,--out", a->out, "folder to write")->required();
+  return [a, build, show, exp]() -> int {
+    if (exp->parsed())
+      return export_library_command(a->export_file, a->target, a->export_n, a->mass_model, a->pour,
+                                    a->out);
     if (show->parsed()) {
       clumplib::Library L;
       try {

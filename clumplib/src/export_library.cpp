@@ -1,0 +1,176 @@
+#include "clumplib/export_library.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "clumplib/atomic_write.h"
+#include "export_common.h"
+
+namespace clumplib {
+
+std::string export_target_name(ExportTarget t) {
+  switch (t) {
+    case ExportTarget::liggghts:
+      return "liggghts";
+    case ExportTarget::lammps:
+      return "lammps";
+    case ExportTarget::yade:
+      return "yade";
+    case ExportTarget::pfc3d:
+      return "pfc3d";
+    case ExportTarget::vtk:
+      return "vtk";
+  }
+  return "vtk";
+}
+
+ExportTarget parse_export_target(const std::string& name) {
+  for (ExportTarget t : {ExportTarget::liggghts, ExportTarget::lammps, ExportTarget::yade,
+                         ExportTarget::pfc3d, ExportTarget::vtk})
+    if (export_target_name(t) == name) return t;
+  throw std::invalid_argument("unknown export target '" + name +
+                              "' (use liggghts, lammps, yade, pfc3d or vtk)");
+}
+
+namespace detail {
+
+std::string num(double x) {
+  char buf[40];
+  for (int p = 6; p <= 17; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+std::vector<ExportTemplate> export_templates(const Library& lib, const ExportOptions& opt) {
+  if (lib.templates.empty()) throw ExportError("the library has no templates");
+  if (!(lib.particle_density_kg_m3 > 0)) throw ExportError("particle density must be positive");
+  std::vector<ExportTemplate> out;
+  for (const Template& t : lib.templates) {
+    const TemplateClump* tc = t.with_spheres(opt.spheres);
+    if (!tc) {
+      std::string have;
+      for (const auto& c : t.clumps) have += (have.empty() ? "" : ",") + std::to_string(c.spheres);
+      throw ExportError("template " + t.name + ": no clump with " + std::to_string(opt.spheres) +
+                        " spheres (it has " + have + ")");
+    }
+    ExportTemplate e;
+    e.source = &t;
+    for (char c : t.name) e.id += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+    if (e.id.empty() || std::isdigit(static_cast<unsigned char>(e.id[0]))) e.id = "t" + e.id;
+    e.body = centred_body(tc->clump, opt.mass_model);
+    if (!(e.body.mass_kg > 0) || !e.body.inertia_kgm2.allFinite() ||
+        !(e.body.principal_moments_kgm2.minCoeff() > 0))
+      throw ExportError("template " + t.name + ": mass model " + mass_model_name(opt.mass_model) +
+                        " has no positive mass and inertia");
+    e.volume_m3 = e.body.mass_kg / lib.particle_density_kg_m3;
+    e.min_radius_m = INFINITY;
+    for (const Sphere& s : e.body.spheres) {
+      e.bounding_radius_m = std::max(e.bounding_radius_m, s.centre_m.norm() + s.radius_m);
+      e.min_radius_m = std::min(e.min_radius_m, s.radius_m);
+      e.max_radius_m = std::max(e.max_radius_m, s.radius_m);
+    }
+    out.push_back(std::move(e));
+  }
+  // Identifiers must be unique even when names differ only in punctuation.
+  for (size_t i = 0; i < out.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (out[j].id == out[i].id) out[i].id += "_" + std::to_string(i + 1);
+  return out;
+}
+
+double restitution_from_damping_ratio(double beta) {
+  if (beta <= 0) return 1;
+  if (beta >= 1) return 0;
+  return std::exp(-M_PI * beta / std::sqrt(1 - beta * beta));
+}
+
+ExampleBox example_box(const std::vector<ExportTemplate>& ts, const ExportOptions& opt) {
+  ExampleBox b;
+  double vol = 0, rb = 0, rmin = INFINITY, mmin = INFINITY;
+  for (const auto& t : ts) {
+    vol += t.volume_m3;
+    b.mean_mass_kg += t.body.mass_kg;
+    rb = std::max(rb, t.bounding_radius_m);
+    rmin = std::min(rmin, t.min_radius_m);
+    mmin = std::min(mmin, t.body.mass_kg);
+  }
+  vol /= ts.size();
+  b.mean_mass_kg /= ts.size();
+  // A loose pour fills about 30 % of the insertion volume; a box twice as tall as wide.
+  const double needed = opt.pour_count * vol / 0.3;
+  b.side_m = std::max(std::cbrt(needed / 2), 6 * rb);
+  b.height_m = 2 * b.side_m;
+  // A tenth of the smallest body's sqrt(m / k): the contact period is pi sqrt(m_eff / k).
+  const double dt = 0.1 * std::sqrt(mmin / std::max(opt.contact.kn_N_m, opt.contact.ks_N_m));
+  const double mag = std::pow(10, std::floor(std::log10(dt)));
+  b.time_step_s = std::floor(dt / mag) * mag;
+  b.skin_m = 0.5 * rmin;
+  const double m_eff = b.mean_mass_kg / 2;
+  b.dashpot_N_s_m = 2 * opt.contact.damping_ratio * std::sqrt(m_eff * opt.contact.kn_N_m);
+  b.shear_dashpot_N_s_m = 2 * opt.contact.damping_ratio * std::sqrt(m_eff * opt.contact.ks_N_m);
+  return b;
+}
+
+std::string header_comment(const Library& lib, const ExportOptions& opt,
+                           const std::vector<ExportTemplate>& ts, const std::string& p) {
+  std::ostringstream o;
+  o << p << "rockclump clump library export: " << ts.size() << " templates, " << opt.spheres
+    << " spheres per clump, mass model '" << mass_model_name(opt.mass_model) << "'\n"
+    << p << "particle density " << num(lib.particle_density_kg_m3)
+    << " kg/m3; SI units; every template drawn with count probability 1/" << ts.size() << "\n"
+    << p << "class fractions of the sample (Table 1 of Coetzee & Nel 2014 form):\n";
+  for (const auto& [c, s] : lib.classes) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%s  %-13s %5.1f %%  Req min/max/mean %.1f / %.1f / %.1f mm\n",
+                  p.c_str(), c.c_str(), 100 * s.fraction, s.rmin_m * 1e3, s.rmax_m * 1e3,
+                  s.rave_m * 1e3);
+    o << line;
+  }
+  return o.str();
+}
+
+std::vector<long> primes_from(long start, int n) {
+  std::vector<long> out;
+  for (long k = std::max(start, 10007L); static_cast<int>(out.size()) < n; ++k) {
+    bool prime = k % 2 != 0;
+    for (long d = 3; prime && d * d <= k; d += 2) prime = k % d != 0;
+    if (prime) out.push_back(k);
+  }
+  return out;
+}
+
+}  // namespace detail
+
+std::vector<ExportedFile> export_library(const Library& lib, ExportTarget target,
+                                         const ExportOptions& options) {
+  if (options.spheres < 1) throw ExportError("spheres per clump must be at least 1");
+  if (options.pour_count < 1) throw ExportError("the example pour needs at least one clump");
+  const auto ts = detail::export_templates(lib, options);
+  switch (target) {
+    case ExportTarget::liggghts:
+      return detail::export_liggghts(lib, options, ts);
+    case ExportTarget::lammps:
+      return detail::export_lammps(lib, options, ts);
+    case ExportTarget::yade:
+      return detail::export_yade(lib, options, ts);
+    case ExportTarget::pfc3d:
+      return detail::export_pfc3d(lib, options, ts);
+    case ExportTarget::vtk:
+      return detail::export_vtk(lib, options, ts);
+  }
+  return {};
+}
+
+void write_export(const std::string& dir, const std::vector<ExportedFile>& files) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create the folder: " + ec.message());
+  for (const auto& f : files) atomic_write((fs::path(dir) / f.name).string(), f.bytes);
+}
+
+}  // namespace clumplib
