@@ -25,7 +25,7 @@ clumplib::Library two_templates() {
     tc.spheres = 4;
     const double s = 0.01 * (1 + k);
     for (const Eigen::Vector3d& c : {Eigen::Vector3d(-s, 0, 0), Eigen::Vector3d(s, 0.2 * s, 0),
-                                    Eigen::Vector3d(0, s, 0.3 * s), Eigen::Vector3d(0, -s, s)}) {
+                                     Eigen::Vector3d(0, s, 0.3 * s), Eigen::Vector3d(0, -s, s)}) {
       clumplib::Sphere sp;
       sp.centre_m = c;
       sp.radius_m = 0.8 * s;
@@ -240,7 +240,7 @@ TEST(ExportLibrary, VtkHasSpheresAndTheSourceMeshInTheBodyFrame) {
   c.translation_m = {1, 2, 3};
   auto opt = union_options();
   clumplib::SourceMesh mesh;  // a triangle given in the scan frame
-  for (const Eigen::Vector3d b :
+  for (const Eigen::Vector3d& b :
        {Eigen::Vector3d(0.01, 0, 0), Eigen::Vector3d(0, 0.01, 0), Eigen::Vector3d(0, 0, 0.01)})
     mesh.vertices_m.push_back(c.rotation * b + c.translation_m);
   mesh.triangles.push_back({0, 1, 2});

@@ -1,6 +1,6 @@
 // rockclump run on a handful of scans: the report is written, its numbers are those of the JSON
 // outputs, its plot is an inline PNG, a bad scan is reported and the rest go on, and a second run
-// skips the stages that are up to date.
+// skips the stages that are up to date; the exports for every engine are written.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -42,6 +42,13 @@ TEST(RunCli, ReportShowsTheJsonNumbersAndAnInlinePlotAndRerunsSkipFreshStages) {
   EXPECT_NE(html.find("src='data:image/png;base64,iVBORw0KGgo"), std::string::npos);
   EXPECT_NE(html.find("open_mesh.stl"), std::string::npos) << "the bad scan is listed";
   const auto again = testshapes::run_rockclump("run '" + scans.string() + "' -o '" + out + "'");
-  EXPECT_NE(again.err.find("[2/3] library  up to date"), std::string::npos) << again.err;
-  EXPECT_NE(again.err.find("[3/3] report   up to date"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("[2/4] library  up to date"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("[3/4] exports  up to date"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("[4/4] report   up to date"), std::string::npos) << again.err;
+  // The exports: one folder per engine at N = 10, VTK at every N, each with its templates.
+  for (const char* f : {"liggghts_n10/templates.liggghts", "lammps_n10/clumps.lammps",
+                        "yade_n10/clumps.py", "pfc3d_n10/clumps.p3dat", "vtk_n10/library.vtm",
+                        "vtk_n35/rock_01_equant_mesh.vtp", "vtk_n75/gallery.vtp"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/exports/" + f)) << f;
+  EXPECT_NE(html.find("exports/"), std::string::npos);
 }

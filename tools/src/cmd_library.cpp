@@ -32,23 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The scan behind a template, for the VTK export's rock surfaces; missing scans are skipped
-// with a note, since the spheres alone are still useful.
-void attach_meshes(const clumplib::Library& L, clumplib::ExportOptions& opt) {
-  for (const auto& t : L.templates) {
-    try {
-      const meshio::Mesh m = meshio::load_mesh(t.source, meshio::parse_unit(t.unit));
-      clumplib::SourceMesh sm;
-      for (Eigen::Index i = 0; i < m.V.rows(); ++i) sm.vertices_m.push_back(m.V.row(i).transpose());
-      for (Eigen::Index i = 0; i < m.F.rows(); ++i)
-        sm.triangles.push_back({m.F(i, 0), m.F(i, 1), m.F(i, 2)});
-      opt.meshes[t.name] = std::move(sm);
-    } catch (const meshio::MeshError& e) {
-      std::cerr << "note: " << t.source << ": source mesh not exported: " << e.what() << "\n";
-    }
-  }
-}
-
 int export_library_command(const std::string& file, const std::string& target, int n,
                            const std::string& mass_model, int pour, const std::string& out) {
   clumplib::ExportOptions opt;

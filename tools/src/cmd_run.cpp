@@ -2,9 +2,10 @@
 // Stages (each skipped when its output is up to date with its inputs):
 //   1 inspect  OUT/inspect.json        every scan checked and measured; bad scans reported
 //   2 library  OUT/library.json        10, 35 and 75-sphere clumps of every good scan
-//   3 report   OUT/report.html (+ csv, png)
-// Later stages of the product (exports, experiments, calibration, diagnosis) are listed in the
-// report as not yet built.
+//   3 exports  OUT/exports/<engine>_n<N>/ LIGGGHTS, LAMMPS, Yade, PFC3D (N = 10), VTK (every N)
+//   4 report   OUT/report.html (+ csv, png)
+// Later stages of the product (experiments, calibration, diagnosis) are listed in the report as
+// not yet built.
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -105,7 +106,7 @@ Runner add_run(CLI::App& app) {
     std::string inputs = a->unit;
     for (const auto& f : files) inputs += "\n" + f + " " + hex(file_fingerprint(f));
     const std::vector<int> Ns = {10, 35, 75};
-    const int stages = 3;
+    const int stages = 4;
     auto stage_line = [&](int k, const char* name, const char* what) {
       std::fprintf(stderr, "[%d/%d] %-8s %s\n", k, stages, name, what);
     };
@@ -163,22 +164,35 @@ Runner add_run(CLI::App& app) {
       stamps.mark("library", k2);
     }
 
-    // 3. report
-    const fs::path report = out / "report.html";
-    const std::string k3 = hex(fnv(k2 + hex(file_fingerprint(lib_json.string())) +
-                                   hex(file_fingerprint(inspect_json.string()))));
-    if (stamps.fresh("report", k3, {report})) {
-      stage_line(3, "report", "up to date");
+    // 3. exports
+    const fs::path exports = out / "exports";
+    const std::string k3 = hex(fnv(k2 + hex(file_fingerprint(lib_json.string())) + " exports 1"));
+    int failed_exports = 0;
+    if (stamps.fresh("exports", k3, {exports})) {
+      stage_line(3, "exports", "up to date");
     } else {
-      stage_line(3, "report", "writing tables, plots and the report");
+      stage_line(3, "exports", "LIGGGHTS, LAMMPS, Yade, PFC3D and VTK files");
+      failed_exports = static_cast<int>(
+          write_exports(clumplib::read_library(lib_json.string()), exports.string()).size());
+      if (!failed_exports) stamps.mark("exports", k3);
+    }
+
+    // 4. report
+    const fs::path report = out / "report.html";
+    const std::string k4 = hex(fnv(k3 + hex(file_fingerprint(lib_json.string())) +
+                                   hex(file_fingerprint(inspect_json.string()))));
+    if (stamps.fresh("report", k4, {report})) {
+      stage_line(4, "report", "up to date");
+    } else {
+      stage_line(4, "report", "writing tables, plots and the report");
       write_report(out, clumplib::read_library(lib_json.string()),
                    nlohmann::json::parse(std::ifstream(inspect_json)));
-      stamps.mark("report", k3);
+      stamps.mark("report", k4);
     }
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%s written in %.0f s (%zu scans, %d could not be used)\n", report.string().c_str(),
                 sec, files.size(), bad_scans);
-    return bad_scans ? kExitPartial : kExitOk;
+    return bad_scans || failed_exports ? kExitPartial : kExitOk;
   };
 }
 

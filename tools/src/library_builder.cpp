@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <mutex>
 
@@ -87,6 +88,46 @@ clumplib::Library build_library(const std::vector<std::string>& files, meshio::U
     if (done[i]) L.templates.push_back(*done[i]);
   L.classes = clumplib::class_statistics(L.templates);
   return L;
+}
+
+void attach_meshes(const clumplib::Library& L, clumplib::ExportOptions& opt) {
+  for (const auto& t : L.templates) {
+    try {
+      const meshio::Mesh m = meshio::load_mesh(t.source, meshio::parse_unit(t.unit));
+      clumplib::SourceMesh sm;
+      for (Eigen::Index i = 0; i < m.V.rows(); ++i) sm.vertices_m.push_back(m.V.row(i).transpose());
+      for (Eigen::Index i = 0; i < m.F.rows(); ++i)
+        sm.triangles.push_back({m.F(i, 0), m.F(i, 1), m.F(i, 2)});
+      opt.meshes[t.name] = std::move(sm);
+    } catch (const meshio::MeshError& e) {
+      std::cerr << "note: " << t.source << ": source mesh not exported: " << e.what() << "\n";
+    }
+  }
+}
+
+std::vector<std::string> write_exports(const clumplib::Library& L, const std::string& dir) {
+  std::vector<std::string> failed;
+  std::vector<std::pair<clumplib::ExportTarget, int>> jobs;
+  for (auto t : {clumplib::ExportTarget::liggghts, clumplib::ExportTarget::lammps,
+                 clumplib::ExportTarget::yade, clumplib::ExportTarget::pfc3d})
+    jobs.push_back({t, 10});
+  for (int n : L.fit.spheres) jobs.push_back({clumplib::ExportTarget::vtk, n});
+  clumplib::ExportOptions vtk;
+  attach_meshes(L, vtk);
+  for (const auto& [target, n] : jobs) {
+    clumplib::ExportOptions opt =
+        target == clumplib::ExportTarget::vtk ? vtk : clumplib::ExportOptions{};
+    opt.spheres = n;
+    const std::string name = clumplib::export_target_name(target) + "_n" + std::to_string(n);
+    try {
+      clumplib::write_export((std::filesystem::path(dir) / name).string(),
+                             clumplib::export_library(L, target, opt));
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << name << ": " << e.what() << "\n";
+      failed.push_back(name + ": " + e.what());
+    }
+  }
+  return failed;
 }
 
 }  // namespace rockclump_cli

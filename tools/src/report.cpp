@@ -191,9 +191,13 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
           << "</code>: " << esc(r["error"].get<std::string>()) << "</li>\n";
   if (!bad.str().empty())
     h << "<h2>Scans that could not be used</h2>\n<ul>" << bad.str() << "</ul>\n";
-  h << "<h2 class='notyet'>Not yet in this version</h2>\n<p class='notyet'>Exports to LIGGGHTS, "
-       "LAMMPS, Yade, PFC3D and VTK; "
-       "pictures of scans beside their clumps; the virtual lab tests (fill, repose, compression, "
+  h << "<h2>Exports</h2>\n<p>The library for other DEM codes, in <code>exports/</code>: "
+       "<code>liggghts_n10</code>, <code>lammps_n10</code> (MPI), <code>yade_n10</code>, "
+       "<code>pfc3d_n10</code> with the 10-sphere clumps and the rock's own mass, centre of mass "
+       "and inertia, each with an example pour; <code>vtk_n*</code> with every clump and its scan "
+       "for ParaView (open <code>library.vtm</code>).</p>\n";
+  h << "<h2 class='notyet'>Not yet in this version</h2>\n<p class='notyet'>"
+       "Pictures of scans beside their clumps; the virtual lab tests (fill, repose, compression, "
        "wall friction, hopper, "
        "tunnels); calibration (the study's Tables 2 and 3) and the diagnosis. The library "
        "(library.json) can already be "
