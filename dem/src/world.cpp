@@ -136,6 +136,7 @@ int World::add_wall(const Wall& w) {
 
 void World::remove_body(int b) {
   active_[b] = 0;
+  energy_started_ = false;
   rebuild_neighbours();
 }
 
@@ -167,6 +168,7 @@ double World::critical_time_step_s() const {
 }
 
 void World::start() {
+  energy_started_ = false;
   prepare();
   compute_forces();
   started_ = true;
@@ -493,6 +495,7 @@ void World::add_wall_contacts() {
         B.force += res.force_N;
         B.torque += (h.point - B.x).cross(res.force_N) + res.torque_Nm;
         w.force_N -= res.force_N;
+        work_in_J_ += res.force_N.dot(wall_point_velocity(w, h.point)) * dt_;
       }
     }
   }
@@ -553,6 +556,54 @@ void World::step() {
                      "the simulation blew up: reduce the time step or check the properties");
     }
   }
+  // Work done on the others by bodies moving with a prescribed velocity.
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    const Body& b = bodies_[i];
+    if (active_[i] && b.fixed)
+      work_in_J_ -=
+          ((b.force - b.mass_kg * settings_.gravity_m_s2).dot(b.v) + b.torque.dot(b.fixed_omega)) *
+          dt_;
+  }
+  if (steps_ % 64 == 0) check_energy();
+}
+
+double World::potential_energy_J() const {
+  double e = 0;
+  for (size_t i = 0; i < bodies_.size(); ++i)
+    if (active_[i] && !bodies_[i].fixed)
+      e -= bodies_[i].mass_kg * settings_.gravity_m_s2.dot(bodies_[i].x);
+  return e;
+}
+
+void World::check_energy() {
+  const double ke = kinetic_energy_J(), pe = potential_energy_J();
+  // A wall that appears can push bodies without a velocity of its own: start the budget again.
+  int present = 0;
+  for (const Wall& w : walls_) present += time_ >= w.start_s && time_ < w.end_s;
+  if (present != energy_walls_) energy_started_ = false, energy_walls_ = present;
+  if (!energy_started_) {
+    // The floor: lifting every body by a thousandth of its size, or a thousandth of the
+    // starting kinetic energy, so a bed at rest does not trip on rounding.
+    double lift = 0;
+    for (size_t i = 0; i < bodies_.size(); ++i)
+      if (active_[i] && !bodies_[i].fixed)
+        lift += bodies_[i].mass_kg * settings_.gravity_m_s2.norm() * bodies_[i].bounding_radius_m;
+    energy_floor_J_ = 1e-3 * (lift + ke) + 1e-300;
+    energy_start_J_ = ke + pe;
+    work_in_J_ = 0;
+    energy_started_ = true;
+    return;
+  }
+  const double available = energy_start_J_ + work_in_J_ - pe;
+  if (ke > 2 * std::max(available, 0.0) + energy_floor_J_) {
+    std::ostringstream m;
+    m << "energy blow-up at t = " << time_ << " s: kinetic energy " << ke
+      << " J, more than twice the " << std::max(available, 0.0)
+      << " J the start, gravity and moving walls can have given";
+    throw DemError(m.str(),
+                   "a numerical instability: reduce time_step_s (rotation of bodies with small "
+                   "inertia is the usual cause) or check the contact parameters");
+  }
 }
 
 void World::run_until(double t_s) {
@@ -592,6 +643,7 @@ void World::load_state(const State& s) {
   // history a second time, so only the neighbour list is rebuilt and the histories put back.
   bodies_ = s.bodies;
   active_ = s.active;
+  energy_started_ = false;
   time_ = s.time_s;
   steps_ = s.steps;
   update_sphere_positions();

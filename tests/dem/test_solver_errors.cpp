@@ -76,3 +76,41 @@ TEST(ContactLaw, EveryNormalModelRepelsAndEveryModelHasANoneInItsSlot) {
     EXPECT_GE(out.stiffness_N_m, 0) << m.name;
   }
 }
+
+// A dumbbell given far too little rotational inertia: its rotation about the contact is much
+// faster than the step the (mass-based) critical estimate allows, so the integration pumps
+// energy in. The energy detector stops it, before any NaN, naming the likely cause.
+TEST(SolverErrors, EnergyGrowthBeyondWhatTheSystemCanHaveStopsTheRun) {
+  dem::World w(dem::ContactLaw::from_params(testdem::contact(
+                   {{"normal", "linear"}, {"kn_N_m", 1e5}, {"ks_N_m", 1e5}, {"friction", 0.5}})),
+               testdem::settings(0));
+  w.add_wall(testdem::floor_plane());
+  dem::BodySpec b = dem::sphere_body(
+      {{Eigen::Vector3d(-0.01, 0, 0), 0.005}, {Eigen::Vector3d(0.01, 0, 0), 0.005}}, 2610,
+      Eigen::Vector3d(0, 0, 0.0049));
+  b.mass.inertia_kgm2 *= 1e-4;  // not a physical body: the test of the detector
+  b.angular_velocity_rad_s = Eigen::Vector3d(0, 1, 0);
+  w.add_body(b);
+  try {
+    w.run_until(0.5);
+    FAIL() << "no blow-up detected";
+  } catch (const dem::DemError& e) {
+    EXPECT_NE(std::string(e.what()).find("energy blow-up"), std::string::npos) << e.what();
+    EXPECT_NE(e.hint().find("small inertia"), std::string::npos);
+  }
+}
+
+// The detector's budget counts the work of moving walls: a floor pushing a resting body up at
+// constant speed adds energy legitimately, and the run goes on.
+TEST(SolverErrors, WorkOfAMovingWallIsNotABlowUp) {
+  dem::World w(dem::ContactLaw::from_params(testdem::contact(
+                   {{"normal", "linear"}, {"kn_N_m", 1e5}, {"damping_ratio", 0.3}})),
+               testdem::settings(0));
+  dem::Wall f = testdem::floor_plane();
+  f.motion.velocity_m_s = Eigen::Vector3d(0, 0, 0.5);
+  w.add_wall(f);
+  w.add_body(
+      dem::sphere_body({{Eigen::Vector3d::Zero(), 0.01}}, 2610, Eigen::Vector3d(0, 0, 0.0099)));
+  EXPECT_NO_THROW(w.run_until(0.2));
+  EXPECT_GT(w.bodies()[0].v.z(), 0.4);
+}

@@ -161,6 +161,15 @@ class World {
   int64_t steps_ = 0;
   size_t contacts_this_step_ = 0;
   bool started_ = false;
+  // Energy blow-up detector: the kinetic energy can never exceed the energy the system had at
+  // its start plus the work moving walls and prescribed bodies have done on it, minus what it
+  // holds as gravitational potential (contacts are passive). A numerical instability breaks
+  // that bound long before it produces NaN.
+  double energy_start_J_ = 0, work_in_J_ = 0, energy_floor_J_ = 0;
+  bool energy_started_ = false;
+  int energy_walls_ = -1;  // walls present when the budget started
+  double potential_energy_J() const;
+  void check_energy();
 };
 
 struct World::State {
