@@ -169,6 +169,7 @@ double World::critical_time_step_s() const {
 
 void World::start() {
   energy_started_ = false;
+  has_fixed_ = std::any_of(bodies_.begin(), bodies_.end(), [](const Body& b) { return b.fixed; });
   prepare();
   compute_forces();
   started_ = true;
@@ -212,28 +213,30 @@ Eigen::Vector3d World::wall_point_velocity(const Wall& w, const Eigen::Vector3d&
 void World::update_sphere_positions() {
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const Body& b = bodies_[i];
+    if (b.sphere_count == 1 && local_[b.first_sphere].isZero(0)) {  // a lone sphere
+      pos_[b.first_sphere] = b.x;
+      continue;
+    }
     const Eigen::Matrix3d R = b.q.toRotationMatrix();
     for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
       pos_[k] = b.x + R * local_[k];
   }
 }
 
-bool World::needs_rebuild() const {
-  double worst = 0;
-  for (size_t k = 0; k < pos_.size(); ++k)
-    if (active_[sphere_body_[k]])
-      worst = std::max(worst, (pos_[k] - pos_at_build_[k]).squaredNorm());
-  double wall_travel = 0;
+double World::wall_travel_m() const {
+  // Moving triangle walls are found through the neighbour list's skin too.
+  double travel = 0;
   for (const Wall& w : walls_)
-    if (w.kind == Wall::Kind::triangles) {
+    if (w.kind == Wall::Kind::triangles &&
+        (!w.motion.velocity_m_s.isZero(0) || !w.motion.angular_velocity_rad_s.isZero(0))) {
       double extent = 0;
       for (const auto& t : w.triangles)
         for (const auto& p : t) extent = std::max(extent, (p - w.motion.centre_m).norm());
-      wall_travel = std::max(wall_travel, (w.motion.velocity_m_s.norm() +
-                                           w.motion.angular_velocity_rad_s.norm() * extent) *
-                                              (time_ - time_at_build_));
+      travel = std::max(
+          travel, (w.motion.velocity_m_s.norm() + w.motion.angular_velocity_rad_s.norm() * extent) *
+                      (time_ - time_at_build_));
     }
-  return std::sqrt(worst) + wall_travel > 0.5 * skin_;
+  return travel;
 }
 
 void World::rebuild_neighbours() {
@@ -313,19 +316,69 @@ void World::rebuild_neighbours() {
     std::copy(old_history.begin() + it->second, old_history.begin() + it->second + H,
               pair_history_.begin() + n * H);
   }
+  build_wall_lists();
+}
+
+namespace {
+
+bool wall_is_static(const Wall& w) {
+  return w.motion.velocity_m_s.isZero(0) && w.motion.angular_velocity_rad_s.isZero(0);
+}
+
+}  // namespace
+
+void World::build_wall_lists() {
+  // A sphere moves less than half the skin before the next rebuild, so one farther than
+  // radius + skin from a static wall cannot touch it until then.
+  wall_lists_.assign(walls_.size(), WallList{});
+  for (size_t wi = 0; wi < walls_.size(); ++wi) {
+    const Wall& w = walls_[wi];
+    if (!wall_is_static(w)) continue;
+    WallList& L = wall_lists_[wi];
+    L.tri_begin.push_back(0);
+    for (size_t k = 0; k < pos_.size(); ++k) {
+      const int b = sphere_body_[k];
+      if (!active_[b] || bodies_[b].fixed) continue;
+      const Eigen::Vector3d& x = pos_[k];
+      const double reach = radius_[k] + skin_;
+      bool near = false;
+      if (w.kind == Wall::Kind::plane) {
+        near = std::abs((x - w.point_m).dot(w.normal)) < reach;
+      } else if (w.kind == Wall::Kind::cylinder) {
+        const Eigen::Vector3d rel = x - w.point_m;
+        const double s = rel.dot(w.normal);
+        near = s >= w.axial_min_m - reach && s <= w.axial_max_m + reach &&
+               w.radius_m - (rel - s * w.normal).norm() < reach;
+      } else {
+        for (size_t ti = 0; ti < w.triangles.size(); ++ti) {
+          const auto& tr = w.triangles[ti];
+          const Eigen::Vector3d lo = tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
+                                hi = tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
+          if ((x.array() < lo.array() - reach).any() || (x.array() > hi.array() + reach).any())
+            continue;
+          L.tris.push_back(static_cast<int>(ti));
+          near = true;
+        }
+      }
+      if (!near) continue;
+      L.spheres.push_back(static_cast<int>(k));
+      L.tri_begin.push_back(static_cast<int>(L.tris.size()));
+    }
+  }
 }
 
 void World::compute_forces() {
   contacts_this_step_ = 0;
-  for (size_t i = 0; i < bodies_.size(); ++i) {
+  for (Wall& w : walls_) w.force_N.setZero();
+  omega_.resize(bodies_.size());
+  kin_.resize(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) {  // one pass over the bodies
     Body& b = bodies_[i];
     b.force = b.mass_kg * settings_.gravity_m_s2;
     b.torque.setZero();
+    omega_[i] = b.omega();
+    kin_[i] = {b.x, b.v, omega_[i], b.fixed ? INFINITY : b.mass_kg};
   }
-  for (Wall& w : walls_) w.force_N.setZero();
-  omega_.resize(bodies_.size());
-  for (size_t i = 0; i < bodies_.size(); ++i) omega_[i] = bodies_[i].omega();
-  const std::vector<Eigen::Vector3d>& omega = omega_;
 
   const double max_frac = settings_.max_overlap_fraction;
   auto check_overlap = [&](double overlap, double r, int body, int other) {
@@ -345,46 +398,60 @@ void World::compute_forces() {
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, pairs_.size(), 256),
       [&](const tbb::blocked_range<size_t>& range) {
+        // Two passes: which pairs touch (branch-free: touching and not alternate unpredictably
+        // in a dense bed), then the contact law on those only.
+        std::vector<size_t> touching;
+        touching.resize(range.size());
+        size_t count = 0;
         for (size_t n = range.begin(); n < range.end(); ++n) {
           Pair& p = pairs_[n];
           PairForce& out = pair_force_[n];
-          out.active = false;
+          out.force.setZero();
+          out.torque_i.setZero();
+          out.torque_j.setZero();
+          const double dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm(),
+                       sum = radius_[p.i] + radius_[p.j];
+          const bool t = dist2 < sum * sum && dist2 > 0;
+          out.active = t;
+          if (p.touching && !t)
+            std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
+          p.touching = t;
+          touching[count] = n;
+          count += t;
+        }
+        for (size_t c = 0; c < count; ++c) {
+          const size_t n = touching[c];
+          Pair& p = pairs_[n];
+          PairForce& out = pair_force_[n];
           double* hist = pair_history_.data() + n * H;
           const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
           const double dist2 = d.squaredNorm(), sum = radius_[p.i] + radius_[p.j];
-          if (dist2 >= sum * sum || dist2 <= 0) {
-            if (p.touching) std::fill(hist, hist + H, 0.0);
-            p.touching = false;
-            continue;
-          }
           const double dist = std::sqrt(dist2);
           const int bi = sphere_body_[p.i], bj = sphere_body_[p.j];
-          const Body &A = bodies_[bi], &B = bodies_[bj];
+          const Kinematics &A = kin_[bi], &B = kin_[bj];
           ContactInput in;
           in.overlap_m = sum - dist;
           check_overlap(in.overlap_m, std::min(radius_[p.i], radius_[p.j]), bi, bj);
           in.normal = d / dist;
           in.radius_eff_m = radius_[p.i] * radius_[p.j] / sum;
-          const double ma = A.fixed ? INFINITY : A.mass_kg, mb = B.fixed ? INFINITY : B.mass_kg;
+          const double ma = A.mass_kg, mb = B.mass_kg;
           in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
           const Eigen::Vector3d pc = pos_[p.i] + in.normal * (radius_[p.i] - 0.5 * in.overlap_m);
-          in.v_rel = (A.v + omega[bi].cross(pc - A.x)) - (B.v + omega[bj].cross(pc - B.x));
-          in.w_rel = omega[bi] - omega[bj];
+          in.v_rel = (A.v + A.w.cross(pc - A.x)) - (B.v + B.w.cross(pc - B.x));
+          in.w_rel = A.w - B.w;
           in.friction = law_.particle_friction();
           in.dt_s = dt_;
           const ContactLaw::Result r = law_.evaluate(in, hist);
-          p.touching = true;
-          out.active = true;
           out.force = r.force_N;
           out.torque_i = (pc - A.x).cross(r.force_N) + r.torque_Nm;
           out.torque_j = (pc - B.x).cross(r.force_N) + r.torque_Nm;
         }
       });
+  // Summed serially in pair order, so the result is the same for any thread count.
   for (size_t n = 0; n < pairs_.size(); ++n) {
-    const PairForce& f = pair_force_[n];
-    if (!f.active) continue;
+    const PairForce& f = pair_force_[n];  // zero when not touching: no branch to mispredict
     Body &A = bodies_[sphere_body_[pairs_[n].i]], &B = bodies_[sphere_body_[pairs_[n].j]];
-    ++contacts_this_step_;
+    contacts_this_step_ += f.active;
     A.force += f.force;
     B.force -= f.force;
     A.torque += f.torque_i;
@@ -414,7 +481,13 @@ void World::add_wall_contacts() {
         tris.push_back({R * tr[0] + t, R * tr[1] + t, R * tr[2] + t});
     }
     const Eigen::Vector3d p0 = R * w.point_m + t, n0 = R * w.normal;
-    for (size_t k = 0; k < pos_.size(); ++k) {
+    const WallList* list =
+        wi < wall_lists_.size() && wall_is_static(w) && !wall_lists_[wi].tri_begin.empty()
+            ? &wall_lists_[wi]
+            : nullptr;
+    const size_t count = list ? list->spheres.size() : pos_.size();
+    for (size_t c = 0; c < count; ++c) {
+      const size_t k = list ? list->spheres[c] : c;
       const int b = sphere_body_[k];
       if (!active_[b] || bodies_[b].fixed) continue;
       const Eigen::Vector3d& x = pos_[k];
@@ -434,7 +507,10 @@ void World::add_wall_contacts() {
           hits.push_back({p0 + s * n0 + w.radius_m * out, out, r - (w.radius_m - rn), 0, 0});
         }
       } else {
-        for (size_t ti = 0; ti < tris.size(); ++ti) {
+        const size_t t0 = list ? list->tri_begin[c] : 0,
+                     t1 = list ? list->tri_begin[c + 1] : tris.size();
+        for (size_t tk = t0; tk < t1; ++tk) {
+          const size_t ti = list ? list->tris[tk] : tk;
           const auto& tr = tris[ti];
           // Cheap reject by the triangle's bounding box.
           const Eigen::Vector3d lo = tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
@@ -507,42 +583,55 @@ void World::add_wall_contacts() {
 void World::step() {
   if (!started_) start();
   const double h = 0.5 * dt_;
+  double worst = 0;  // the largest squared sphere travel since the neighbour list was built
   for (size_t i = 0; i < bodies_.size(); ++i) {
     Body& b = bodies_[i];
-    if (!active_[i]) continue;
-    if (b.fixed) {
+    if (active_[i] && b.fixed) {
       b.x += b.v * dt_;
       const double ang = b.fixed_omega.norm() * dt_;
       if (ang > 0)
         b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, b.fixed_omega.normalized())) * b.q)
                   .normalized();
-      continue;
+    } else if (active_[i]) {
+      // Velocity Verlet: half kick, drift, (forces), half kick. Rotation: the free-body
+      // splitting over dt between the torque half kicks conserves |L| exactly and the energy to
+      // O(dt^2).
+      b.v += h * b.force / b.mass_kg;
+      b.L += h * b.torque;
+      b.x += dt_ * b.v;
+      const Eigen::Vector3d& I = b.principal_moments_kgm2;
+      if (b.L.squaredNorm() == 0) {
+        // not turning: nothing to rotate
+      } else if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) {
+        // Isotropic (a sphere): omega = L / I is constant between kicks, one exact rotation.
+        const Eigen::Vector3d w = b.L / I[0];
+        b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(w.norm() * dt_, w.normalized())) * b.q)
+                  .normalized();
+      } else {
+        Eigen::Vector3d Lb = b.q.conjugate() * b.L;
+        rotate_about(b, Lb, 0, h);
+        rotate_about(b, Lb, 1, h);
+        rotate_about(b, Lb, 2, dt_);
+        rotate_about(b, Lb, 1, h);
+        rotate_about(b, Lb, 0, h);
+        b.q.normalize();
+      }
     }
-    // Velocity Verlet: half kick, drift, (forces), half kick. Rotation: the free-body splitting
-    // over dt between the torque half kicks conserves |L| exactly and the energy to O(dt^2).
-    b.v += h * b.force / b.mass_kg;
-    b.L += h * b.torque;
-    b.x += dt_ * b.v;
-    if (b.L.squaredNorm() == 0) continue;  // not turning: nothing to rotate
-    const Eigen::Vector3d& I = b.principal_moments_kgm2;
-    if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) {
-      // Isotropic (a sphere): omega = L / I is constant between kicks, one exact rotation.
-      const Eigen::Vector3d w = b.L / I[0];
-      b.q = Eigen::Quaterniond(Eigen::AngleAxisd(w.norm() * dt_, w.normalized())) * b.q;
+    // The body's spheres, in the same pass (as update_sphere_positions).
+    const int k0 = b.first_sphere, k1 = b.first_sphere + b.sphere_count;
+    if (b.sphere_count == 1 && local_[k0].isZero(0)) {
+      pos_[k0] = b.x;
     } else {
-      Eigen::Vector3d Lb = b.q.conjugate() * b.L;
-      rotate_about(b, Lb, 0, h);
-      rotate_about(b, Lb, 1, h);
-      rotate_about(b, Lb, 2, dt_);
-      rotate_about(b, Lb, 1, h);
-      rotate_about(b, Lb, 0, h);
+      const Eigen::Matrix3d R = b.q.toRotationMatrix();
+      for (int k = k0; k < k1; ++k) pos_[k] = b.x + R * local_[k];
     }
-    b.q.normalize();
+    if (active_[i])
+      for (int k = k0; k < k1; ++k)
+        worst = std::max(worst, (pos_[k] - pos_at_build_[k]).squaredNorm());
   }
   time_ += dt_;
   ++steps_;
-  update_sphere_positions();
-  if (needs_rebuild()) rebuild_neighbours();
+  if (std::sqrt(worst) + wall_travel_m() > 0.5 * skin_) rebuild_neighbours();
   compute_forces();
   for (size_t i = 0; i < bodies_.size(); ++i) {
     Body& b = bodies_[i];
@@ -557,7 +646,7 @@ void World::step() {
     }
   }
   // Work done on the others by bodies moving with a prescribed velocity.
-  for (size_t i = 0; i < bodies_.size(); ++i) {
+  for (size_t i = 0; i < bodies_.size() && has_fixed_; ++i) {
     const Body& b = bodies_[i];
     if (active_[i] && b.fixed)
       work_in_J_ -=

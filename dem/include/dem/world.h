@@ -131,7 +131,7 @@ class World {
     bool active;
   };
   void update_sphere_positions();
-  bool needs_rebuild() const;
+  double wall_travel_m() const;
   void rebuild_neighbours();
   void compute_forces();
   void add_wall_contacts();
@@ -151,16 +151,30 @@ class World {
   std::vector<double> pair_history_;  // law_.history_size() per pair, in pair order
   std::vector<PairForce> pair_force_;
   std::vector<Eigen::Vector3d> omega_;  // angular velocities of this step's force pass
+  // What the pair pass reads of each body, packed (a Body is several cache lines).
+  struct Kinematics {
+    Eigen::Vector3d x, v, w;
+    double mass_kg;  // infinity for a body moving with prescribed velocity
+  };
+  std::vector<Kinematics> kin_;
   struct WallContact {
     std::vector<double> history;
     int64_t step;  // the last step it touched
   };
   std::unordered_map<uint64_t, WallContact> wall_history_;  // key: (sphere, wall, feature)
+  // Verlet lists for walls that do not move, built with the neighbour list: the spheres within
+  // reach (radius + skin) and, for triangle walls, each one's triangles within reach.
+  struct WallList {
+    std::vector<int> spheres, tri_begin, tris;
+  };
+  std::vector<WallList> wall_lists_;
+  void build_wall_lists();
   double time_ = 0, dt_ = 0, skin_ = 0, wall_shift_at_build_ = 0;
   double time_at_build_ = 0;
   int64_t steps_ = 0;
   size_t contacts_this_step_ = 0;
   bool started_ = false;
+  bool has_fixed_ = false;  // any body moving with a prescribed velocity
   // Energy blow-up detector: the kinetic energy can never exceed the energy the system had at
   // its start plus the work moving walls and prescribed bodies have done on it, minus what it
   // holds as gravitational potential (contacts are passive). A numerical instability breaks

@@ -14,19 +14,20 @@ Eigen::Vector3d shear_spring(const ContactInput& in, double ks, double beta_s, d
   Eigen::Map<Eigen::Vector3d> xi(h);
   // Turn the stored displacement into the current tangent plane, keeping its length (the
   // contact plane rotates with the bodies; LIGGGHTS and LAMMPS do the same).
-  const double len = xi.norm();
+  // (Squared lengths and one square root each: this runs once per contact per step.)
+  const double len_sq = xi.squaredNorm();
   xi -= xi.dot(in.normal) * in.normal;
-  const double len2 = xi.norm();
-  if (len2 > 0) xi *= len / len2;
+  const double len2_sq = xi.squaredNorm();
+  if (len2_sq > 0) xi *= std::sqrt(len_sq / len2_sq);
   const Eigen::Vector3d vt = in.v_rel - in.v_rel.dot(in.normal) * in.normal;
   xi += vt * in.dt_s;
-  const double ct = 2.0 * beta_s * std::sqrt(in.mass_eff_kg * ks);
+  const double ct = beta_s > 0 ? 2.0 * beta_s * std::sqrt(in.mass_eff_kg * ks) : 0.0;
   Eigen::Vector3d ft = -ks * xi - ct * vt;
   const double limit = in.friction * std::max(fn, 0.0);
-  const double f = ft.norm();
-  if (f > limit) {
+  const double f_sq = ft.squaredNorm();
+  if (f_sq > limit * limit) {
     // Sliding: the force sits on the Coulomb limit and the spring holds what that force needs.
-    ft *= f > 0 ? limit / f : 0.0;
+    ft *= f_sq > 0 ? limit / std::sqrt(f_sq) : 0.0;
     xi = -ft / ks;
   }
   return ft;
