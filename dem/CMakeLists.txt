@@ -13,6 +13,14 @@ add_library(dem STATIC
   src/contact/normal.cpp
   src/contact/damping.cpp
   src/contact/tangential.cpp
-  src/contact/rolling.cpp)
+  src/contact/rolling.cpp
+  src/properties.cpp
+  src/experiments/experiment.cpp
+  src/experiments/lab.cpp
+  src/experiments/fill.cpp
+  src/experiments/repose.cpp
+  src/experiments/compression.cpp
+  src/experiments/wall_friction.cpp
+  src/experiments/hopper.cpp)
 target_include_directories(dem PUBLIC include PRIVATE src)
 target_link_libraries(dem PUBLIC clumplib Eigen3::Eigen PRIVATE TBB::tbb)

@@ -47,6 +47,7 @@ rockclump_test(test_tools
   tools/test_simulate_cli.cpp
   tools/test_library_cli.cpp
   tools/test_export_engines.cpp
+  tools/test_experiment_cli.cpp
   tools/test_run_cli.cpp)
 rockclump_test(test_dem
   dem/test_normal_impact.cpp
@@ -54,6 +55,9 @@ rockclump_test(test_dem
   dem/test_rigid_rotation.cpp
   dem/test_settled_column.cpp
   dem/test_solver_errors.cpp)
+rockclump_test(test_experiments dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)
+target_include_directories(test_experiments PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
+target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 rockclump_test(test_layering test_layering.cpp)
 
 # The fuzz target is built in its own clang build (ROCKCLUMP_FUZZ=ON), see tools/bootstrap.

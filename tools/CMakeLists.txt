@@ -6,6 +6,9 @@ add_executable(rockclump
   src/cmd_fit.cpp
   src/cmd_simulate.cpp
   src/cmd_library.cpp
+  src/cmd_experiment.cpp
+  src/cmd_sweep.cpp
+  src/cmd_study.cpp
   src/library_builder.cpp
   src/cmd_run.cpp
   src/report.cpp

@@ -1,5 +1,6 @@
 #include "dem/insert_clumps.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -19,10 +20,15 @@ struct Rng {
 
 }  // namespace
 
-std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const InsertSpec& s) {
+std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const InsertSpec& s,
+                               std::vector<int>* templates_out) {
   std::vector<const clumplib::TemplateClump*> pool;
-  for (const auto& t : lib.templates)
-    if (const auto* c = t.with_spheres(s.spheres_per_clump)) pool.push_back(c);
+  std::vector<int> pool_template;
+  for (size_t i = 0; i < lib.templates.size(); ++i)
+    if (const auto* c = lib.templates[i].with_spheres(s.spheres_per_clump)) {
+      pool.push_back(c);
+      pool_template.push_back(static_cast<int>(i));
+    }
   if (pool.empty())
     throw DemError(
         "the library has no clumps of " + std::to_string(s.spheres_per_clump) + " spheres",
@@ -37,10 +43,29 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
     double r;
   };
   std::vector<Placed> placed;
+  if (s.avoid_existing)
+    for (size_t b = 0; b < world.bodies().size(); ++b) {
+      const Body& B = world.bodies()[b];
+      if (!world.body_active(static_cast<int>(b))) continue;
+      const Eigen::Vector3d lo = s.region_min_m.array() - B.bounding_radius_m,
+                            hi = s.region_max_m.array() + B.bounding_radius_m;
+      if ((B.x.array() > lo.array()).all() && (B.x.array() < hi.array()).all())
+        placed.push_back({B.x, B.bounding_radius_m});
+    }
   std::vector<int> bodies;
+  size_t next_template = 0;
   double mass = 0;
-  for (int n = 0; s.count > 0 ? n < s.count : mass < s.mass_kg; ++n) {
-    const clumplib::TemplateClump& tc = *pool[rng.next() % pool.size()];
+  std::vector<int> given_pool;  // position in pool of each given template
+  for (int t : s.templates) {
+    const auto it = std::find(pool_template.begin(), pool_template.end(), t);
+    if (it == pool_template.end())
+      throw DemError("template " + std::to_string(t) + " has no clump of that N", "");
+    given_pool.push_back(static_cast<int>(it - pool_template.begin()));
+  }
+  while (s.count > 0 ? static_cast<int>(bodies.size()) < s.count : mass < s.mass_kg) {
+    if (!s.templates.empty() && next_template >= given_pool.size()) break;
+    const size_t pick = s.templates.empty() ? rng.next() % pool.size() : given_pool[next_template];
+    const clumplib::TemplateClump& tc = *pool[pick];
     const clumplib::MassModel& mm = tc.clump.mass(s.mass_model);
     double rb = 0;
     for (const auto& sp : tc.clump.spheres)
@@ -55,6 +80,8 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
       for (const Placed& p : placed)
         if (ok && (p.c - at).squaredNorm() < (p.r + rb) * (p.r + rb)) ok = false;
     }
+    if (!ok && s.as_many_as_fit) break;  // the region is full for now
+    ++next_template;
     if (!ok) {
       std::ostringstream m;
       m << "could place only " << placed.size() << " clumps in the insertion region";
@@ -73,9 +100,11 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
     b.mass.mass_kg *= s.density_scale;
     b.mass.inertia_kgm2 *= s.density_scale;
     b.orientation = q.normalized();
+    b.velocity_m_s = s.velocity_m_s;
     // Put the centre of mass at `at`.
     b.position_m = at - b.orientation * mm.centre_of_mass_m;
     bodies.push_back(world.add_body(b));
+    if (templates_out) templates_out->push_back(pool_template[pick]);
     placed.push_back({at, rb});
     mass += b.mass.mass_kg;
   }

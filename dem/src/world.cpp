@@ -328,47 +328,74 @@ bool wall_is_static(const Wall& w) {
 }  // namespace
 
 void World::build_wall_lists() {
-  // A sphere moves less than half the skin before the next rebuild, so one farther than
-  // radius + skin from a static wall cannot touch it until then.
   wall_lists_.assign(walls_.size(), WallList{});
-  for (size_t wi = 0; wi < walls_.size(); ++wi) {
-    const Wall& w = walls_[wi];
-    if (!wall_is_static(w)) continue;
-    WallList& L = wall_lists_[wi];
-    L.tri_begin.push_back(0);
-    for (size_t k = 0; k < pos_.size(); ++k) {
-      const int b = sphere_body_[k];
-      if (!active_[b] || bodies_[b].fixed) continue;
-      const Eigen::Vector3d& x = pos_[k];
-      const double reach = radius_[k] + skin_;
-      bool near = false;
-      if (w.kind == Wall::Kind::plane) {
-        near = std::abs((x - w.point_m).dot(w.normal)) < reach;
-      } else if (w.kind == Wall::Kind::cylinder) {
-        const Eigen::Vector3d rel = x - w.point_m;
-        const double s = rel.dot(w.normal);
-        near = s >= w.axial_min_m - reach && s <= w.axial_max_m + reach &&
-               w.radius_m - (rel - s * w.normal).norm() < reach;
-      } else {
-        for (size_t ti = 0; ti < w.triangles.size(); ++ti) {
-          const auto& tr = w.triangles[ti];
-          const Eigen::Vector3d lo = tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
-                                hi = tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
-          if ((x.array() < lo.array() - reach).any() || (x.array() > hi.array() + reach).any())
-            continue;
-          L.tris.push_back(static_cast<int>(ti));
-          near = true;
-        }
+  for (size_t wi = 0; wi < walls_.size(); ++wi) build_wall_list(wi);
+}
+
+bool World::wall_list_current(size_t wi) const {
+  if (wi >= wall_lists_.size() || !wall_lists_[wi].valid) return false;
+  const Wall& w = walls_[wi];
+  const WallList& L = wall_lists_[wi];
+  return wall_is_static(w) && L.point == w.point_m && L.normal == w.normal &&
+         L.radius == w.radius_m && L.triangles == w.triangles.size();
+}
+
+void World::build_wall_list(size_t wi) {
+  // A sphere moves less than the skin between two rebuilds of the neighbour list (it is rebuilt
+  // at half the skin from where it was built), so one farther than radius + skin from a static
+  // wall cannot touch it until then.
+  const Wall& w = walls_[wi];
+  WallList& L = wall_lists_[wi];
+  L = WallList{};
+  if (!wall_is_static(w)) return;
+  L.point = w.point_m, L.normal = w.normal, L.radius = w.radius_m;
+  L.triangles = w.triangles.size();
+  L.valid = true;
+  L.tri_begin.push_back(0);
+  for (size_t k = 0; k < pos_.size(); ++k) {
+    const int b = sphere_body_[k];
+    if (!active_[b] || bodies_[b].fixed) continue;
+    const Eigen::Vector3d& x = pos_[k];
+    const double reach = radius_[k] + skin_;
+    bool near = false;
+    if (w.kind == Wall::Kind::plane) {
+      near = std::abs((x - w.point_m).dot(w.normal)) < reach;
+    } else if (w.kind == Wall::Kind::cylinder) {
+      const Eigen::Vector3d rel = x - w.point_m;
+      const double s = rel.dot(w.normal);
+      near = s >= w.axial_min_m - reach && s <= w.axial_max_m + reach &&
+             w.radius_m - (rel - s * w.normal).norm() < reach;
+    } else {
+      for (size_t ti = 0; ti < w.triangles.size(); ++ti) {
+        const auto& tr = w.triangles[ti];
+        const Eigen::Vector3d lo = tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
+                              hi = tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
+        if ((x.array() < lo.array() - reach).any() || (x.array() > hi.array() + reach).any())
+          continue;
+        L.tris.push_back(static_cast<int>(ti));
+        near = true;
       }
-      if (!near) continue;
-      L.spheres.push_back(static_cast<int>(k));
-      L.tri_begin.push_back(static_cast<int>(L.tris.size()));
     }
+    if (!near) continue;
+    L.spheres.push_back(static_cast<int>(k));
+    L.tri_begin.push_back(static_cast<int>(L.tris.size()));
   }
 }
 
 void World::compute_forces() {
   contacts_this_step_ = 0;
+  // A static wall moved by hand (a servo-controlled lid) does work F . d on the particles; the
+  // energy budget counts it. A wall otherwise reshaped starts the budget again.
+  for (size_t wi = 0; wi < walls_.size() && wi < wall_lists_.size(); ++wi) {
+    const Wall& w = walls_[wi];
+    const WallList& L = wall_lists_[wi];
+    if (!L.valid || wall_list_current(wi)) continue;
+    if (L.normal == w.normal && L.radius == w.radius_m && L.triangles == w.triangles.size() &&
+        w.kind != Wall::Kind::triangles)
+      work_in_J_ -= w.force_N.dot(w.point_m - L.point);
+    else
+      energy_started_ = false;
+  }
   for (Wall& w : walls_) w.force_N.setZero();
   omega_.resize(bodies_.size());
   kin_.resize(bodies_.size());
@@ -395,58 +422,60 @@ void World::compute_forces() {
 
   const int H = law_.history_size();
   pair_force_.resize(pairs_.size());
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, pairs_.size(), 256),
-      [&](const tbb::blocked_range<size_t>& range) {
-        // Two passes: which pairs touch (branch-free: touching and not alternate unpredictably
-        // in a dense bed), then the contact law on those only.
-        std::vector<size_t> touching;
-        touching.resize(range.size());
-        size_t count = 0;
-        for (size_t n = range.begin(); n < range.end(); ++n) {
-          Pair& p = pairs_[n];
-          PairForce& out = pair_force_[n];
-          out.force.setZero();
-          out.torque_i.setZero();
-          out.torque_j.setZero();
-          const double dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm(),
-                       sum = radius_[p.i] + radius_[p.j];
-          const bool t = dist2 < sum * sum && dist2 > 0;
-          out.active = t;
-          if (p.touching && !t)
-            std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
-          p.touching = t;
-          touching[count] = n;
-          count += t;
-        }
-        for (size_t c = 0; c < count; ++c) {
-          const size_t n = touching[c];
-          Pair& p = pairs_[n];
-          PairForce& out = pair_force_[n];
-          double* hist = pair_history_.data() + n * H;
-          const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
-          const double dist2 = d.squaredNorm(), sum = radius_[p.i] + radius_[p.j];
-          const double dist = std::sqrt(dist2);
-          const int bi = sphere_body_[p.i], bj = sphere_body_[p.j];
-          const Kinematics &A = kin_[bi], &B = kin_[bj];
-          ContactInput in;
-          in.overlap_m = sum - dist;
-          check_overlap(in.overlap_m, std::min(radius_[p.i], radius_[p.j]), bi, bj);
-          in.normal = d / dist;
-          in.radius_eff_m = radius_[p.i] * radius_[p.j] / sum;
-          const double ma = A.mass_kg, mb = B.mass_kg;
-          in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
-          const Eigen::Vector3d pc = pos_[p.i] + in.normal * (radius_[p.i] - 0.5 * in.overlap_m);
-          in.v_rel = (A.v + A.w.cross(pc - A.x)) - (B.v + B.w.cross(pc - B.x));
-          in.w_rel = A.w - B.w;
-          in.friction = law_.particle_friction();
-          in.dt_s = dt_;
-          const ContactLaw::Result r = law_.evaluate(in, hist);
-          out.force = r.force_N;
-          out.torque_i = (pc - A.x).cross(r.force_N) + r.torque_Nm;
-          out.torque_j = (pc - B.x).cross(r.force_N) + r.torque_Nm;
-        }
-      });
+  auto pass = [&](const tbb::blocked_range<size_t>& range) {
+    // Two passes: which pairs touch (branch-free: touching and not alternate unpredictably
+    // in a dense bed), then the contact law on those only.
+    thread_local std::vector<size_t> touching;
+    if (touching.size() < range.size()) touching.resize(range.size());
+    size_t count = 0;
+    for (size_t n = range.begin(); n < range.end(); ++n) {
+      Pair& p = pairs_[n];
+      PairForce& out = pair_force_[n];
+      out.force.setZero();
+      out.torque_i.setZero();
+      out.torque_j.setZero();
+      const double dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm(), sum = radius_[p.i] + radius_[p.j];
+      const bool t = dist2 < sum * sum && dist2 > 0;
+      out.active = t;
+      if (p.touching && !t)
+        std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
+      p.touching = t;
+      touching[count] = n;
+      count += t;
+    }
+    for (size_t c = 0; c < count; ++c) {
+      const size_t n = touching[c];
+      Pair& p = pairs_[n];
+      PairForce& out = pair_force_[n];
+      double* hist = pair_history_.data() + n * H;
+      const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
+      const double dist2 = d.squaredNorm(), sum = radius_[p.i] + radius_[p.j];
+      const double dist = std::sqrt(dist2);
+      const int bi = sphere_body_[p.i], bj = sphere_body_[p.j];
+      const Kinematics &A = kin_[bi], &B = kin_[bj];
+      ContactInput in;
+      in.overlap_m = sum - dist;
+      check_overlap(in.overlap_m, std::min(radius_[p.i], radius_[p.j]), bi, bj);
+      in.normal = d / dist;
+      in.radius_eff_m = radius_[p.i] * radius_[p.j] / sum;
+      const double ma = A.mass_kg, mb = B.mass_kg;
+      in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
+      const Eigen::Vector3d pc = pos_[p.i] + in.normal * (radius_[p.i] - 0.5 * in.overlap_m);
+      in.v_rel = (A.v + A.w.cross(pc - A.x)) - (B.v + B.w.cross(pc - B.x));
+      in.w_rel = A.w - B.w;
+      in.friction = law_.particle_friction();
+      in.dt_s = dt_;
+      const ContactLaw::Result r = law_.evaluate(in, hist);
+      out.force = r.force_N;
+      out.torque_i = (pc - A.x).cross(r.force_N) + r.torque_Nm;
+      out.torque_j = (pc - B.x).cross(r.force_N) + r.torque_Nm;
+    }
+  };
+  // Threads only pay off for many pairs: below that, waking them costs more than the pass.
+  if (pairs_.size() < 16384)
+    pass(tbb::blocked_range<size_t>(0, pairs_.size()));
+  else
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pairs_.size(), 256), pass);
   // Summed serially in pair order, so the result is the same for any thread count.
   for (size_t n = 0; n < pairs_.size(); ++n) {
     const PairForce& f = pair_force_[n];  // zero when not touching: no branch to mispredict
@@ -481,10 +510,11 @@ void World::add_wall_contacts() {
         tris.push_back({R * tr[0] + t, R * tr[1] + t, R * tr[2] + t});
     }
     const Eigen::Vector3d p0 = R * w.point_m + t, n0 = R * w.normal;
-    const WallList* list =
-        wi < wall_lists_.size() && wall_is_static(w) && !wall_lists_[wi].tri_begin.empty()
-            ? &wall_lists_[wi]
-            : nullptr;
+    if (wall_is_static(w) && !wall_list_current(wi)) {
+      if (wall_lists_.size() < walls_.size()) wall_lists_.resize(walls_.size());
+      build_wall_list(wi);
+    }
+    const WallList* list = wall_list_current(wi) ? &wall_lists_[wi] : nullptr;
     const size_t count = list ? list->spheres.size() : pos_.size();
     for (size_t c = 0; c < count; ++c) {
       const size_t k = list ? list->spheres[c] : c;

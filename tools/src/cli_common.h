@@ -18,4 +18,12 @@ inline void print_error(const std::string& file, const std::string& what, const 
   std::cerr << "\n";
 }
 
+// The same for a message that already begins with its file (`FILE: /key: what`), as the JSON
+// reader's and the parameter dictionaries' do.
+inline void print_located_error(const std::string& what, const std::string& hint) {
+  std::cerr << "error: " << what;
+  if (!hint.empty()) std::cerr << " (" << hint << ")";
+  std::cerr << "\n";
+}
+
 }  // namespace rockclump_cli

@@ -12,6 +12,9 @@ Runner add_make_rocks(CLI::App& app);
 Runner add_fit(CLI::App& app);
 Runner add_simulate(CLI::App& app);
 Runner add_library(CLI::App& app);
+Runner add_experiment(CLI::App& app);
+Runner add_sweep(CLI::App& app);
+Runner add_study(CLI::App& app);
 Runner add_run(CLI::App& app);
 
 }  // namespace rockclump_cli

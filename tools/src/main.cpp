@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   reg(rockclump_cli::add_fit);
   reg(rockclump_cli::add_simulate);
   reg(rockclump_cli::add_library);
+  reg(rockclump_cli::add_experiment);
+  reg(rockclump_cli::add_sweep);
+  reg(rockclump_cli::add_study);
   reg(rockclump_cli::add_run);
   try {
     app.parse(argc, argv);

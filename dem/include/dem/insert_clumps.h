@@ -19,11 +19,20 @@ struct InsertSpec {
   uint64_t seed = 1;
   double density_scale = 1.0;  // particle density / the library's (calibration varies it)
   int max_attempts_per_clump = 2000;
+  // For pouring in waves: stop quietly at the first clump that finds no room, keep clear of the
+  // bodies already in the region, and take the templates in this order (indices into
+  // lib.templates) instead of drawing them.
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  // of every inserted clump
+  bool as_many_as_fit = false;
+  bool avoid_existing = false;
+  std::vector<int> templates;
 };
 
 // Templates are drawn in proportion to their class fractions (each template equally likely, as
 // the library's fractions are counts of its templates). Returns the bodies added. Throws DemError
 // when the library has no clump of that N, or the region is too full to place them.
-std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const InsertSpec& spec);
+// templates_out, when given, receives each inserted clump's index in lib.templates.
+std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const InsertSpec& spec,
+                               std::vector<int>* templates_out = nullptr);
 
 }  // namespace dem

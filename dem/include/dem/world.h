@@ -113,6 +113,12 @@ class World {
   // Removes a body (its spheres no longer interact); indices of other bodies are kept.
   void remove_body(int b);
   bool body_active(int b) const { return active_[b]; }
+  // Gravity may change during a run (a tilting test turns it instead of the plane).
+  void set_gravity(const Eigen::Vector3d& g_m_s2) {
+    settings_.gravity_m_s2 = g_m_s2;
+    energy_started_ = false;
+  }
+  const Eigen::Vector3d& gravity() const { return settings_.gravity_m_s2; }
 
   // Whole state, for checkpoints: bodies, walls' forces, time, step count and contact history.
   struct State;
@@ -166,7 +172,13 @@ class World {
   // reach (radius + skin) and, for triangle walls, each one's triangles within reach.
   struct WallList {
     std::vector<int> spheres, tri_begin, tris;
+    Eigen::Vector3d point, normal;  // the wall's geometry when built: a wall moved by hand
+    double radius = 0;              // (walls() is writable) gets its list built again
+    size_t triangles = 0;
+    bool valid = false;
   };
+  void build_wall_list(size_t wi);
+  bool wall_list_current(size_t wi) const;
   std::vector<WallList> wall_lists_;
   void build_wall_lists();
   double time_ = 0, dt_ = 0, skin_ = 0, wall_shift_at_build_ = 0;

@@ -1,0 +1,241 @@
+#include "lab.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <sstream>
+#include <unordered_map>
+
+#include "clumplib/atomic_write.h"
+#include "dem/dem_error.h"
+#include "dem/insert_clumps.h"
+
+namespace dem::lab {
+
+WorldSettings Run::settings(const Properties& p) {
+  WorldSettings s;
+  s.safety_factor = p.time_step_safety;
+  return s;
+}
+
+double mean_clump_volume_m3(const clumplib::Library& lib, const Properties& props) {
+  double v = 0;
+  int n = 0;
+  for (const auto& t : lib.templates)
+    if (const auto* c = t.with_spheres(props.spheres_per_clump))
+      v += c->clump.metrics.union_volume_m3, ++n;
+  if (n == 0)
+    throw DemError(
+        "the library has no clumps of " + std::to_string(props.spheres_per_clump) + " spheres",
+        "build it with -n " + std::to_string(props.spheres_per_clump) +
+            " or set spheres_per_clump");
+  return v / n;
+}
+
+double scale_for(int particles, int full_count) {
+  if (particles <= 0) return 1.0;
+  return std::cbrt(static_cast<double>(particles) / full_count);
+}
+
+int add_rectangle(World& w, double x0, double x1, double y0, double y1, double z, double friction,
+                  const std::string& name) {
+  Wall r;
+  r.kind = Wall::Kind::triangles;
+  r.name = name;
+  r.friction = friction;
+  const Eigen::Vector3d a(x0, y0, z), b(x1, y0, z), c(x1, y1, z), d(x0, y1, z);
+  r.triangles = {{a, b, c}, {a, c, d}};
+  return w.add_wall(r);
+}
+
+std::vector<int> add_box(World& w, double sx, double sy, double h, double friction) {
+  std::vector<int> ids;
+  ids.push_back(add_rectangle(w, 0, sx, 0, sy, 0, friction, "floor"));
+  auto side = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                  const Eigen::Vector3d& d, const std::string& name) {
+    Wall r;
+    r.kind = Wall::Kind::triangles;
+    r.name = name;
+    r.friction = friction;
+    r.triangles = {{a, b, c}, {a, c, d}};
+    ids.push_back(w.add_wall(r));
+  };
+  side({0, 0, 0}, {0, sy, 0}, {0, sy, h}, {0, 0, h}, "x0");
+  side({sx, 0, 0}, {sx, sy, 0}, {sx, sy, h}, {sx, 0, h}, "x1");
+  side({0, 0, 0}, {sx, 0, 0}, {sx, 0, h}, {0, 0, h}, "y0");
+  side({0, sy, 0}, {sx, sy, 0}, {sx, sy, h}, {0, sy, h}, "y1");
+  return ids;
+}
+
+void pour(Run& run, const clumplib::Library& lib, const Properties& props, int count,
+          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed) {
+  // As from a hopper: the templates are drawn once (so the size distribution is the library's,
+  // whatever fits when), and every 0.05 s the region above the container takes as many more of
+  // them as it has room for.
+  std::vector<int> candidates;
+  for (size_t i = 0; i < lib.templates.size(); ++i)
+    if (lib.templates[i].with_spheres(props.spheres_per_clump))
+      candidates.push_back(static_cast<int>(i));
+  mean_clump_volume_m3(lib, props);  // the error when there are none
+  std::mt19937_64 rng(seed);
+  std::vector<int> order(count);
+  for (int& t : order) t = candidates[rng() % candidates.size()];
+  InsertSpec s;
+  s.spheres_per_clump = props.spheres_per_clump;
+  s.mass_model = props.mass_model;
+  s.region_min_m = lo;
+  s.region_max_m = hi;
+  s.density_scale = props.particle_density_kg_m3 / lib.particle_density_kg_m3;
+  s.as_many_as_fit = true;
+  s.avoid_existing = true;
+  s.max_attempts_per_clump = 200;
+  s.velocity_m_s = Eigen::Vector3d(0, 0, -1.0);  // poured, not dropped from rest: clears faster
+  size_t done = 0;
+  double last_progress = run.world.time_s();
+  for (int wave = 0; done < order.size(); ++wave) {
+    s.templates.assign(order.begin() + done, order.end());
+    s.count = static_cast<int>(s.templates.size());
+    s.seed = seed * 1000003 + wave;
+    std::vector<int> tmpl;
+    const std::vector<int> b = insert_clumps(run.world, lib, s, &tmpl);
+    for (size_t i = 0; i < b.size(); ++i) {
+      run.bodies.push_back(b[i]);
+      run.templates.push_back(tmpl[i]);
+      run.union_volume_m3.push_back(lib.templates[tmpl[i]]
+                                        .with_spheres(props.spheres_per_clump)
+                                        ->clump.metrics.union_volume_m3);
+    }
+    done += b.size();
+    if (!b.empty()) last_progress = run.world.time_s();
+    if (done >= order.size()) break;
+    if (run.world.time_s() - last_progress > 3.0)
+      throw DemError("no room to pour more clumps: the container is full to the insertion region",
+                     "pour fewer clumps (--particles) or use a larger container");
+    run.world.run_until(run.world.time_s() + 0.05);
+  }
+}
+
+void settle(Run& run, double t_max_s, double v_m_s, double z_remove_m) {
+  World& w = run.world;
+  const double t_end = w.time_s() + t_max_s;
+  while (w.time_s() < t_end) {
+    w.run_until(std::min(t_end, w.time_s() + 0.01));
+    // Settled when the root-mean-square speed of the clumps' surfaces is below v: one clump
+    // rocking in a gap must not keep a whole bed waiting.
+    double sum = 0;
+    int n = 0;
+    for (int b : run.bodies) {
+      if (!w.body_active(b)) continue;
+      const Body& B = w.bodies()[b];
+      if (B.x.z() < z_remove_m) {
+        w.remove_body(b);
+        continue;
+      }
+      const double v = B.v.norm() + B.omega().norm() * B.bounding_radius_m;
+      sum += v * v, ++n;
+    }
+    if (n == 0 || std::sqrt(sum / n) < v_m_s) return;
+  }
+}
+
+void strike_off(Run& run, double z_m) {
+  for (int b : run.bodies)
+    if (run.world.body_active(b) && run.world.bodies()[b].x.z() > z_m) run.world.remove_body(b);
+}
+
+Packing sample_packing(const Run& run, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                       int n) {
+  const World& w = run.world;
+  // Density of each poured clump: its mass over its union volume.
+  std::unordered_map<int, double> density;
+  for (size_t i = 0; i < run.bodies.size(); ++i)
+    density[run.bodies[i]] = w.bodies()[run.bodies[i]].mass_kg / run.union_volume_m3[i];
+  double rmax = 0;
+  for (size_t k = 0; k < w.sphere_count(); ++k) rmax = std::max(rmax, w.sphere_radius(k));
+  const double cell = std::max(2 * rmax, 1e-9);
+  auto key = [&](const Eigen::Vector3d& p) {
+    const int64_t x = static_cast<int64_t>(std::floor(p.x() / cell)) + (1 << 20),
+                  y = static_cast<int64_t>(std::floor(p.y() / cell)) + (1 << 20),
+                  z = static_cast<int64_t>(std::floor(p.z() / cell)) + (1 << 20);
+    return (x << 42) | (y << 21) | z;
+  };
+  std::unordered_map<int64_t, std::vector<int>> grid;
+  for (size_t k = 0; k < w.sphere_count(); ++k)
+    if (w.body_active(w.sphere_body(k)) && density.count(w.sphere_body(k)))
+      grid[key(w.sphere_position(k))].push_back(static_cast<int>(k));
+  int64_t solid = 0;
+  double mass = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < n; ++l) {
+        const Eigen::Vector3d p = lo + Eigen::Vector3d((i + 0.5) / n * (hi.x() - lo.x()),
+                                                       (j + 0.5) / n * (hi.y() - lo.y()),
+                                                       (l + 0.5) / n * (hi.z() - lo.z()));
+        int found = -1;
+        for (int dx = -1; dx <= 1 && found < 0; ++dx)
+          for (int dy = -1; dy <= 1 && found < 0; ++dy)
+            for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+              auto it = grid.find(key(p + cell * Eigen::Vector3d(dx, dy, dz)));
+              if (it == grid.end()) continue;
+              for (int k : it->second)
+                if ((w.sphere_position(k) - p).squaredNorm() <
+                    w.sphere_radius(k) * w.sphere_radius(k)) {
+                  found = k;
+                  break;
+                }
+            }
+        if (found < 0) continue;
+        ++solid;
+        mass += density.at(w.sphere_body(found));
+      }
+  const double total = static_cast<double>(n) * n * n;
+  return {solid / total, mass / total};
+}
+
+void snapshot(const Run& run, const ExperimentOptions& o, const std::string& name) {
+  if (o.out_dir.empty()) return;
+  const World& w = run.world;
+  std::vector<size_t> ks;
+  for (size_t k = 0; k < w.sphere_count(); ++k)
+    if (w.body_active(w.sphere_body(k))) ks.push_back(k);
+  std::ostringstream s;
+  s.precision(9);
+  s << "# vtk DataFile Version 3.0\nrockclump " << name << " t=" << w.time_s()
+    << "\nASCII\nDATASET POLYDATA\nPOINTS " << ks.size() << " double\n";
+  for (size_t k : ks) {
+    const Eigen::Vector3d p = w.sphere_position(k);
+    s << p.x() << " " << p.y() << " " << p.z() << "\n";
+  }
+  s << "POINT_DATA " << ks.size() << "\nSCALARS radius_m double 1\nLOOKUP_TABLE default\n";
+  for (size_t k : ks) s << w.sphere_radius(k) << "\n";
+  s << "SCALARS body int 1\nLOOKUP_TABLE default\n";
+  for (size_t k : ks) s << w.sphere_body(k) << "\n";
+  std::filesystem::create_directories(o.out_dir);
+  clumplib::atomic_write((std::filesystem::path(o.out_dir) / (name + ".vtk")).string(), s.str());
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? NAN : s / v.size();
+}
+
+double stdev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+
+std::pair<double, double> line_fit(const std::vector<double>& x, const std::vector<double>& y) {
+  const double mx = mean(x), my = mean(y);
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  const double slope = sxx > 0 ? sxy / sxx : NAN;
+  return {slope, my - slope * mx};
+}
+
+}  // namespace dem::lab

@@ -1,0 +1,81 @@
+// What the virtual lab tests share: the world for a set of properties, containers made of
+// walls, pouring, settling, and measuring a packing. Internal to dem.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "clumplib/Library.h"
+#include "dem/experiment.h"
+#include "dem/properties.h"
+#include "dem/world.h"
+
+namespace dem::lab {
+
+// One seed's run of an experiment.
+struct Run {
+  World world;
+  std::vector<int> bodies;              // the clumps poured
+  std::vector<int> templates;           // their library template indices
+  std::vector<double> union_volume_m3;  // per poured clump (scaled with the mass model's size)
+  Run(const Properties& p) : world(p.contact, settings(p)) {}
+  static WorldSettings settings(const Properties& p);
+};
+
+// The mean volume of the library's clumps (their union volume) at props.spheres_per_clump.
+double mean_clump_volume_m3(const clumplib::Library& lib, const Properties& props);
+
+// Linear scale of the container so that it holds about `particles` clumps when it holds
+// `full_count` at full size (1 when particles is 0).
+double scale_for(int particles, int full_count);
+
+// An axis-aligned box of plane polygons (two triangles each): floor and four sides (named
+// floor, x0, x1, y0, y1), open at the top; the sides reach height_m.
+std::vector<int> add_box(World& w, double side_x_m, double side_y_m, double height_m,
+                         double friction);
+// A square or rectangular polygon in the plane z = z_m.
+int add_rectangle(World& w, double x0, double x1, double y0, double y1, double z_m, double friction,
+                  const std::string& name);
+
+// Pours `count` clumps from a region [lo, hi] (seeded), recording their templates and volumes.
+void pour(Run& run, const clumplib::Library& lib, const Properties& props, int count,
+          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed);
+
+// Runs until the clumps' RMS speed is below v_m_s (checked every 0.01 s) or t_max_s more
+// seconds have passed. Clumps below z_remove_m are removed on the way (fallen off a platform).
+void settle(Run& run, double t_max_s, double v_m_s = 0.01,
+            double z_remove_m = -std::numeric_limits<double>::infinity());
+
+// Removes the clumps whose centre of mass is above z (levelling the surface).
+void strike_off(Run& run, double z_m);
+
+// Solid fraction and bulk density inside an axis-aligned region, by sampling points on a grid
+// of n^3: a point in any sphere is solid, and carries the density of its clump (mass / union
+// volume).
+struct Packing {
+  double solid_fraction = 0, bulk_density_kg_m3 = 0;
+};
+Packing sample_packing(const Run& run, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                       int n = 48);
+
+// Writes a VTK snapshot of the spheres (active clumps only) to out_dir/name.vtk if out_dir is set.
+void snapshot(const Run& run, const ExperimentOptions& o, const std::string& name);
+
+double mean(const std::vector<double>& v);
+double stdev(const std::vector<double>& v);
+// Least-squares slope and intercept of y on x.
+std::pair<double, double> line_fit(const std::vector<double>& x, const std::vector<double>& y);
+
+// The experiments, one seed each.
+ExperimentResult fill(const clumplib::Library&, const Properties&, const ExperimentOptions&,
+                      uint64_t seed);
+ExperimentResult repose(const clumplib::Library&, const Properties&, const ExperimentOptions&,
+                        uint64_t seed);
+ExperimentResult compression(const clumplib::Library&, const Properties&, const ExperimentOptions&,
+                             uint64_t seed);
+ExperimentResult wall_friction(const clumplib::Library&, const Properties&,
+                               const ExperimentOptions&, uint64_t seed);
+ExperimentResult hopper(const clumplib::Library&, const Properties&, const ExperimentOptions&,
+                        uint64_t seed);
+
+}  // namespace dem::lab

@@ -1,0 +1,182 @@
+// The study's lab tests at reduced size (dem/experiment.h): each asserts the physics the study
+// found or the closed form a test must reproduce. The library (12 default rocks at 10, 35 and 75
+// spheres) is built once into the build folder and reused.
+#include "dem/experiment.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "clumplib/library_io.h"
+#include "dem/dem_error.h"
+#include "json_params.h"
+#include "support/run.h"
+
+namespace {
+
+const clumplib::Library& library() {
+  static clumplib::Library lib = [] {
+    const std::string path = std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/experiment_library.json";
+    if (!std::filesystem::exists(path)) {
+      std::string files;
+      const std::string S = std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/";
+      for (const char* f :
+           {"rock_01_equant", "rock_04_equant", "rock_07_equant", "rock_09_long", "rock_13_long",
+            "rock_16_long", "rock_19_flat", "rock_24_flat", "rock_28_flat", "rock_31_intermediate",
+            "rock_40_intermediate", "rock_48_intermediate"})
+        files += " '" + S + f + ".stl'";
+      const auto r =
+          testshapes::run_rockclump("library build" + files + " -n 10,35,75 -o '" + path + "'");
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
+    return clumplib::read_library(path);
+  }();
+  return lib;
+}
+
+// The study's final calibrated properties (FACTS.md), with the measured particle density and
+// the given overrides (dotted keys into the JSON).
+dem::Properties props(const nlohmann::json& overrides = nlohmann::json::object()) {
+  nlohmann::json j = {{"particle_density_kg_m3", 2610},
+                      {"mass_model", "mesh"},
+                      {"spheres_per_clump", 10},
+                      {"contact",
+                       {{"normal", "linear"},
+                        {"kn_N_m", 6.2e5},
+                        {"ks_N_m", 6.2e5},
+                        {"friction", 0.9},
+                        {"damping_ratio", 0.23},
+                        {"rolling", {{"model", "none"}}}}},
+                      {"wall", {{"friction", 0.85}}}};
+  for (auto it = overrides.begin(); it != overrides.end(); ++it) {
+    nlohmann::json* at = &j;
+    std::string key = it.key();
+    for (size_t dot; (dot = key.find('.')) != std::string::npos; key = key.substr(dot + 1))
+      at = &(*at)[key.substr(0, dot)];
+    (*at)[key] = it.value();
+  }
+  return dem::read_properties(rockclump_cli::json_to_params(j, "props.json"));
+}
+
+dem::ExperimentResult run(const std::string& name, const dem::Properties& p, int particles,
+                          int seeds = 1) {
+  dem::ExperimentOptions o;
+  o.particles = particles;
+  o.seeds = seeds;
+  return dem::run_experiment(name, library(), p, o);
+}
+
+}  // namespace
+
+TEST(Experiments, AFilledBoxHasTheBulkDensityAndPorosityOfPouredRockAndPacksLooserAtItsWalls) {
+  const auto r = run("fill", props(), 60);
+  EXPECT_GT(r.scalar("bulk_density_kg_m3"), 1000);
+  EXPECT_LT(r.scalar("bulk_density_kg_m3"), 1700);
+  EXPECT_GT(r.scalar("porosity"), 0.35);
+  EXPECT_LT(r.scalar("porosity"), 0.60);
+  EXPECT_LT(r.scalar("porosity_central"), r.scalar("porosity"));  // the wall effect
+  EXPECT_GT(r.scalar("clumps_in_box"), 30);
+}
+
+TEST(Experiments, UncorrectedMassMakesBulkDensityGrowWithSpheresPerClumpButTheMeshModelDoesNot) {
+  // The study's 10/35/75 finding (2117, 3229, 4291 kg/m3): overlaps counted twice.
+  std::map<std::string, std::vector<double>> rho;
+  for (const char* model : {"uncorrected", "mesh"})
+    for (int n : {10, 35, 75})
+      rho[model].push_back(run("fill", props({{"mass_model", model}, {"spheres_per_clump", n}}), 60)
+                               .scalar("bulk_density_kg_m3"));
+  EXPECT_LT(rho["uncorrected"][0] * 1.15, rho["uncorrected"][1]);
+  EXPECT_LT(rho["uncorrected"][1] * 1.10, rho["uncorrected"][2]);
+  const auto [lo, hi] = std::minmax_element(rho["mesh"].begin(), rho["mesh"].end());
+  EXPECT_LT(*hi / *lo, 1.10) << rho["mesh"][0] << " " << rho["mesh"][1] << " " << rho["mesh"][2];
+}
+
+TEST(Experiments, TheAngleOfReposeRisesWithFriction) {
+  const double low = run("repose", props({{"contact.friction", 0.2}}), 200).scalar("angle_deg");
+  const double high = run("repose", props({{"contact.friction", 0.9}}), 200).scalar("angle_deg");
+  EXPECT_GT(high, low + 4) << low << " " << high;
+}
+
+TEST(Experiments, BulkStiffnessIsLinearInTheContactStiffness) {
+  // Doubling kn doubles the bulk stiffness. A sample of 60 clumps carries the lid on a handful
+  // of them, so one packing's stiffness scatters by about half: the means of four seeds are
+  // compared (their own standard error is about a quarter).
+  const auto r1 =
+      run("compression", props({{"contact.kn_N_m", 6.2e5}, {"contact.ks_N_m", 6.2e5}}), 60, 4);
+  const auto r2 =
+      run("compression", props({{"contact.kn_N_m", 1.24e6}, {"contact.ks_N_m", 1.24e6}}), 60, 4);
+  const double k1 = r1.scalar("bulk_stiffness_N_m"), k2 = r2.scalar("bulk_stiffness_N_m");
+  EXPECT_GT(k2 / k1, 1.4) << k1 << " " << k2;
+  EXPECT_LT(k2 / k1, 2.8) << k1 << " " << k2;
+}
+
+TEST(Experiments, TheSlidingTesterReturnsTheWallFrictionItWasGivenWithinFivePercent) {
+  for (double mu : {0.3, 0.62, 0.85}) {
+    const double got =
+        run("wall-friction", props({{"wall.friction", mu}}), 0).scalar("friction_coefficient");
+    EXPECT_NEAR(got, mu, 0.05 * mu);
+  }
+}
+
+TEST(Experiments, SeveralSeedsGiveAMeanAndASpread) {
+  const auto r = run("wall-friction", props(), 0, 3);
+  EXPECT_GE(r.scalar("friction_coefficient_spread"), 0);
+  EXPECT_NEAR(r.scalar("friction_coefficient"), 0.85, 0.05 * 0.85);
+}
+
+TEST(Experiments, BadPropertiesAndAnEmptyLibraryAreClearErrors) {
+  auto message = [](const nlohmann::json& o) {
+    try {
+      props(o);
+    } catch (const dem::DemError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message({{"contact.normal", "springy"}}),
+            "props.json: /contact/normal: unknown normal model 'springy'");
+  EXPECT_EQ(message({{"contact.friction", -0.1}}),
+            "props.json: /contact/friction: friction must not be negative");
+  EXPECT_EQ(message({{"wall.friction", -1}}),
+            "props.json: /wall/friction: wall friction must not be negative");
+  EXPECT_EQ(message({{"mass_model", "heavy"}}),
+            "props.json: /mass_model: unknown mass model 'heavy'");
+  EXPECT_EQ(message({{"spheres_per_clump", 2.5}}),
+            "props.json: /spheres_per_clump: must be a whole number from 1 to 1000");
+  EXPECT_EQ(message({{"colour", "red"}}), "props.json: /colour: unknown key 'colour'");
+  nlohmann::json no_wall = {{"particle_density_kg_m3", 2610},
+                            {"mass_model", "mesh"},
+                            {"spheres_per_clump", 10},
+                            {"contact", {{"kn_N_m", 1e5}}}};
+  try {
+    dem::read_properties(rockclump_cli::json_to_params(no_wall, "props.json"));
+    FAIL();
+  } catch (const dem::DemError& e) {
+    EXPECT_EQ(std::string(e.what()), "props.json: missing 'wall'");
+  }
+  clumplib::Library empty;
+  dem::ExperimentOptions o;
+  try {
+    dem::run_experiment("fill", empty, props(), o);
+    FAIL();
+  } catch (const dem::DemError& e) {
+    EXPECT_EQ(std::string(e.what()), "the library has no templates");
+  }
+  try {
+    dem::run_experiment("bake", library(), props(), o);
+    FAIL();
+  } catch (const dem::DemError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown experiment 'bake'"), std::string::npos);
+  }
+}
+
+TEST(Experiments, AWiderHopperOpeningDischargesFasterAndLeavesLessBehind) {
+  // A reduced hopper keeps the particles' size, so its openings are fewer particle diameters
+  // wide than the study's and jam sooner; the order of the openings is what must hold.
+  const auto r = run("hopper", props(), 200);
+  EXPECT_GT(r.scalar("discharge_rate_0.40_m_kg_s"), r.scalar("discharge_rate_0.25_m_kg_s"));
+  EXPECT_GE(r.scalar("discharge_rate_0.25_m_kg_s"), r.scalar("discharge_rate_0.15_m_kg_s"));
+  EXPECT_LT(r.scalar("residual_mass_0.40_m_kg"), r.scalar("residual_mass_0.25_m_kg"));
+  EXPECT_LE(r.scalar("residual_mass_0.25_m_kg"), r.scalar("residual_mass_0.15_m_kg"));
+}

@@ -1,0 +1,87 @@
+// rockclump experiment and rockclump sweep from the command line: results as JSON and files,
+// the grid's table and plot, and bad input as one error line with exit code 2.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run.h"
+
+namespace {
+
+std::string library(const testshapes::TempDir& d) {
+  const std::string S = std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/";
+  const auto r = testshapes::run_rockclump(
+      "library build '" + S + "rock_01_equant.stl' '" + S + "rock_12_long.stl' '" + S +
+      "rock_25_flat.stl' -n 10 -o '" + d.file("lib.json") + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return d.file("lib.json");
+}
+
+const char* kProps = R"({"particle_density_kg_m3": 2610, "mass_model": "mesh",
+  "spheres_per_clump": 10, "contact": {"normal": "linear", "kn_N_m": 6.2e5, "ks_N_m": 6.2e5,
+  "friction": 0.9, "damping_ratio": 0.23, "rolling": {"model": "none"}}, "wall": {"friction": 0.6}})";
+
+}  // namespace
+
+TEST(ExperimentCli, TheSlidingTesterPrintsJsonAndWritesItsResult) {
+  testshapes::TempDir d;
+  const std::string lib = library(d), props = d.write("props.json", kProps);
+  const auto r =
+      testshapes::run_rockclump("experiment wall-friction --library '" + lib + "' --props '" +
+                                props + "' --json -o '" + d.file("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["friction_coefficient"].get<double>(), 0.6, 0.03);
+  EXPECT_TRUE(std::filesystem::exists(d.file("out/wall-friction_result.json")));
+  EXPECT_TRUE(std::filesystem::exists(d.file("out/wall_friction_seed1.vtk")));
+}
+
+TEST(ExperimentCli, BadPropertiesGetOneErrorLineNamingTheKey) {
+  testshapes::TempDir d;
+  const std::string lib = library(d);
+  std::string bad = kProps;
+  bad.replace(bad.find("\"linear\""), 8, "\"springy\"");
+  const std::string props = d.write("props.json", bad);
+  const auto r =
+      testshapes::run_rockclump("experiment fill --library '" + lib + "' --props '" + props + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "error: " + props +
+                       ": /contact/normal: unknown normal model 'springy' (one of: none, linear, "
+                       "hertz_mindlin)\n");
+}
+
+TEST(SweepCli, AGridOfWallFrictionsGivesATableAndAPlot) {
+  testshapes::TempDir d;
+  const std::string lib = library(d), props = d.write("props.json", kProps);
+  const auto r = testshapes::run_rockclump(
+      "sweep wall-friction --library '" + lib + "' --props '" + props +
+      "' --vary wall.friction=0.3:0.9:3 --vary mass_model=union,mesh -o '" + d.file("sw") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = nlohmann::json::parse(testshapes::slurp(d.file("sw/sweep.json")));
+  ASSERT_EQ(rows.size(), 6u);
+  for (const auto& row : rows)
+    EXPECT_NEAR(row["friction_coefficient"].get<double>(), row["wall.friction"].get<double>(),
+                0.05 * row["wall.friction"].get<double>());
+  EXPECT_EQ(testshapes::slurp(d.file("sw/sweep.csv")).substr(0, 30),
+            "wall.friction,mass_model,angle");
+  EXPECT_EQ(testshapes::slurp(d.file("sw/sweep.png")).substr(1, 3), "PNG");
+  const auto bad =
+      testshapes::run_rockclump("sweep wall-friction --library '" + lib + "' --props '" + props +
+                                "' --vary wall.friction=0.3:" + " -o '" + d.file("x") + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("[wall.friction=0.3:]: /wall/friction: must be a number"),
+            std::string::npos)
+      << bad.err;
+  const auto range =
+      testshapes::run_rockclump("sweep wall-friction --library '" + lib + "' --props '" + props +
+                                "' --vary wall.friction=0.3:0.9:0 -o '" + d.file("z") + "'");
+  EXPECT_EQ(range.exit_code, 2);
+  EXPECT_NE(range.err.find("error: --vary: 'wall.friction=0.3:0.9:0': a range is FROM:TO:COUNT"),
+            std::string::npos)
+      << range.err;
+  const auto neg =
+      testshapes::run_rockclump("sweep wall-friction --library '" + lib + "' --props '" + props +
+                                "' --vary wall.friction=-1,0.5 -o '" + d.file("y") + "'");
+  EXPECT_EQ(neg.exit_code, 2);
+  EXPECT_NE(neg.err.find("wall friction must not be negative"), std::string::npos) << neg.err;
+}

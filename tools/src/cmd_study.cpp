@@ -1,0 +1,161 @@
+// rockclump study clump-accuracy --library LIB --props PROPS [--particles N] [--seeds K] [-j J]
+//   [-o DIR]: the study's question of how clump accuracy shows in the bulk response: fill,
+// repose and compression for 10, 35 and 75 spheres per clump under each mass model, beside the
+// study's figures (Coetzee & Nel 2014, sec. 3.2.1, uncorrected mass).
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_common.h"
+#include "clumplib/atomic_write.h"
+#include "clumplib/library_io.h"
+#include "commands.h"
+#include "dem/dem_error.h"
+#include "dem/experiment.h"
+#include "json_params.h"
+
+namespace rockclump_cli {
+
+Runner add_study(CLI::App& app) {
+  struct Args {
+    std::string which, library, props, out;
+    int particles = 0, seeds = 1, jobs = 0;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* c = app.add_subcommand("study", "The study's questions, as tables beside its figures");
+  c->add_option("question", a->which, "clump-accuracy")->required();
+  c->add_option("--library", a->library, "clump library with 10, 35 and 75 spheres")->required();
+  c->add_option("--props", a->props, "properties file (mass model and N are varied)")->required();
+  c->add_option("--particles", a->particles, "about this many clumps (default: full size)");
+  c->add_option("--seeds", a->seeds, "insertion seeds per run (default 1)");
+  c->add_option("-j,--jobs", a->jobs, "runs at once (default: all cores)");
+  c->add_option("-o,--out", a->out, "folder for clump_accuracy.csv and .json");
+  return [a]() -> int {
+    if (a->which != "clump-accuracy")
+      return print_error(a->which, "unknown study", "clump-accuracy"), kExitBadInput;
+    nlohmann::json base;
+    clumplib::Library lib;
+    try {
+      base = read_json_file(a->props);
+      lib = clumplib::read_library(a->library);
+    } catch (const dem::DemError& e) {
+      return print_located_error(e.what(), e.hint()), kExitBadInput;
+    } catch (const clumplib::LibraryError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    const std::vector<std::string> models = {"uncorrected", "union", "mesh"};
+    const std::vector<int> Ns = {10, 35, 75};
+    const std::vector<std::string> tests = {"fill", "repose", "compression"};
+    struct Job {
+      std::string model, test;
+      int n;
+      dem::Properties props;
+      dem::ExperimentResult result;
+      std::string error;
+    };
+    std::vector<Job> jobs;
+    for (const auto& m : models)
+      for (int n : Ns)
+        for (const auto& t : tests) {
+          nlohmann::json j = base;
+          j["mass_model"] = m;
+          j["spheres_per_clump"] = n;
+          Job job{m, t, n, {}, {}, {}};
+          try {
+            job.props = dem::read_properties(json_to_params(j, a->props));
+          } catch (const dem::DemError& e) {
+            return print_located_error(e.what(), e.hint()), kExitBadInput;
+          }
+          jobs.push_back(job);
+        }
+    std::unique_ptr<tbb::global_control> limit;
+    if (a->jobs > 0)
+      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    a->jobs);
+    std::mutex io;
+    size_t done = 0;
+    tbb::parallel_for(size_t(0), jobs.size(), [&](size_t i) {
+      dem::ExperimentOptions o;
+      o.particles = a->particles;
+      o.seeds = a->seeds;
+      try {
+        jobs[i].result = dem::run_experiment(jobs[i].test, lib, jobs[i].props, o);
+      } catch (const dem::DemError& e) {
+        jobs[i].error = e.what();
+      }
+      std::lock_guard<std::mutex> lock(io);
+      std::fprintf(stderr, "[%zu/%zu] %s, %d spheres, %s\n", ++done, jobs.size(),
+                   jobs[i].model.c_str(), jobs[i].n, jobs[i].test.c_str());
+    });
+    // The study's uncorrected figures (FACTS.md).
+    const std::map<int, std::array<double, 4>> study = {{10, {2117.1, 51.8, 38.4, 2.15}},
+                                                        {35, {3228.8, 50.7, 38.4, 2.08}},
+                                                        {75, {4290.8, 50.0, 37.6, 2.34}}};
+    auto get = [&](const std::string& m, int n, const std::string& t, const std::string& key) {
+      for (const auto& j : jobs)
+        if (j.model == m && j.n == n && j.test == t && j.error.empty()) return j.result.scalar(key);
+      return std::numeric_limits<double>::quiet_NaN();
+    };
+    std::ostringstream csv;
+    csv << "mass_model,spheres_per_clump,bulk_density_kg_m3,porosity_pct,repose_angle_deg,"
+           "bulk_stiffness_MN_m,bulk_stiffness_full_size_MN_m\n";
+    nlohmann::json js = nlohmann::json::array();
+    std::printf("%-12s %3s %12s %10s %10s %12s\n", "mass model", "N", "bulk kg/m3", "poros. %",
+                "repose deg", "stiff. MN/m");
+    for (const auto& m : models)
+      for (int n : Ns) {
+        const double rho = get(m, n, "fill", "bulk_density_kg_m3"),
+                     por = 100 * get(m, n, "fill", "porosity"),
+                     ang = get(m, n, "repose", "angle_deg"),
+                     k = get(m, n, "compression", "bulk_stiffness_N_m") / 1e6,
+                     kf = get(m, n, "compression", "bulk_stiffness_full_size_N_m") / 1e6;
+        char line[256];
+        std::snprintf(line, sizeof line, "%s,%d,%.1f,%.1f,%.1f,%.4g,%.4g\n", m.c_str(), n, rho, por,
+                      ang, k, kf);
+        csv << line;
+        js.push_back({{"mass_model", m},
+                      {"spheres_per_clump", n},
+                      {"bulk_density_kg_m3", rho},
+                      {"porosity_pct", por},
+                      {"repose_angle_deg", ang},
+                      {"bulk_stiffness_MN_m", k},
+                      {"bulk_stiffness_full_size_MN_m", kf}});
+        std::printf("%-12s %3d %12.0f %10.1f %10.1f %12.3g\n", m.c_str(), n, rho, por, ang, kf);
+      }
+    std::printf("\nthe study (uncorrected, PFC3D):\n");
+    for (const auto& [n, v] : study) {
+      std::printf("%-12s %3d %12.0f %10.1f %10.1f %12.3g\n", "uncorrected", n, v[0], v[1], v[2],
+                  v[3]);
+      js.push_back({{"source", "Coetzee and Nel 2014"},
+                    {"mass_model", "uncorrected"},
+                    {"spheres_per_clump", n},
+                    {"bulk_density_kg_m3", v[0]},
+                    {"porosity_pct", v[1]},
+                    {"repose_angle_deg", v[2]},
+                    {"bulk_stiffness_MN_m", v[3]}});
+    }
+    int failed = 0;
+    for (const auto& j : jobs)
+      if (!j.error.empty()) {
+        ++failed;
+        std::cerr << "error: " << a->library << ": " << j.model << ", " << j.n << " spheres, "
+                  << j.test << ": " << j.error << "\n";
+      }
+    if (!a->out.empty()) {
+      std::filesystem::create_directories(a->out);
+      clumplib::atomic_write(a->out + "/clump_accuracy.csv", csv.str());
+      clumplib::atomic_write(a->out + "/clump_accuracy.json", js.dump(1) + "\n");
+    }
+    return failed ? kExitPartial : kExitOk;
+  };
+}
+
+}  // namespace rockclump_cli
