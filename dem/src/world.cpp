@@ -325,6 +325,13 @@ bool wall_is_static(const Wall& w) {
   return w.motion.velocity_m_s.isZero(0) && w.motion.angular_velocity_rad_s.isZero(0);
 }
 
+double triangle_checksum(const Wall& w) {
+  double c = 0;
+  for (size_t i = 0; i < w.triangles.size(); ++i)
+    for (const auto& v : w.triangles[i]) c += (i + 1) * (v.x() + 2 * v.y() + 3 * v.z());
+  return c;
+}
+
 }  // namespace
 
 void World::build_wall_lists() {
@@ -337,7 +344,8 @@ bool World::wall_list_current(size_t wi) const {
   const Wall& w = walls_[wi];
   const WallList& L = wall_lists_[wi];
   return wall_is_static(w) && L.point == w.point_m && L.normal == w.normal &&
-         L.radius == w.radius_m && L.triangles == w.triangles.size();
+         L.radius == w.radius_m && L.triangles == w.triangles.size() &&
+         (w.triangles.empty() || L.triangle_checksum == triangle_checksum(w));
 }
 
 void World::build_wall_list(size_t wi) {
@@ -350,6 +358,7 @@ void World::build_wall_list(size_t wi) {
   if (!wall_is_static(w)) return;
   L.point = w.point_m, L.normal = w.normal, L.radius = w.radius_m;
   L.triangles = w.triangles.size();
+  L.triangle_checksum = triangle_checksum(w);
   L.valid = true;
   L.tri_begin.push_back(0);
   for (size_t k = 0; k < pos_.size(); ++k) {
@@ -390,11 +399,16 @@ void World::compute_forces() {
     const Wall& w = walls_[wi];
     const WallList& L = wall_lists_[wi];
     if (!L.valid || wall_list_current(wi)) continue;
+    // The trapezoid rule over the move: half with the force before it, half with the force
+    // after (added below), exact for a linear spring the wall jumps into.
     if (L.normal == w.normal && L.radius == w.radius_m && L.triangles == w.triangles.size() &&
-        w.kind != Wall::Kind::triangles)
-      work_in_J_ -= w.force_N.dot(w.point_m - L.point);
-    else
+        w.kind != Wall::Kind::triangles) {
+      const Eigen::Vector3d d = w.point_m - L.point;
+      work_in_J_ -= 0.5 * w.force_N.dot(d);
+      hand_moves_.push_back({wi, d});
+    } else {
       energy_started_ = false;
+    }
   }
   for (Wall& w : walls_) w.force_N.setZero();
   omega_.resize(bodies_.size());
@@ -487,6 +501,8 @@ void World::compute_forces() {
     B.torque -= f.torque_j;
   }
   add_wall_contacts();
+  for (const auto& [wi, d] : hand_moves_) work_in_J_ -= 0.5 * walls_[wi].force_N.dot(d);
+  hand_moves_.clear();
 }
 
 void World::add_wall_contacts() {
@@ -707,7 +723,13 @@ void World::check_energy() {
     for (size_t i = 0; i < bodies_.size(); ++i)
       if (active_[i] && !bodies_[i].fixed)
         lift += bodies_[i].mass_kg * settings_.gravity_m_s2.norm() * bodies_[i].bounding_radius_m;
-    energy_floor_J_ = 1e-3 * (lift + ke) + 1e-300;
+    // And, with no gravity and nothing moving, a level far below any real motion (the energy
+    // of moving a body by a millionth of its size per step) but above rounding.
+    double still = 0;
+    for (size_t i = 0; i < bodies_.size(); ++i)
+      if (active_[i] && !bodies_[i].fixed)
+        still += bodies_[i].mass_kg * std::pow(1e-6 * bodies_[i].bounding_radius_m / dt_, 2);
+    energy_floor_J_ = 1e-3 * (lift + ke) + still + 1e-300;
     energy_start_J_ = ke + pe;
     work_in_J_ = 0;
     energy_started_ = true;

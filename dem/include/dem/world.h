@@ -175,6 +175,7 @@ class World {
     Eigen::Vector3d point, normal;  // the wall's geometry when built: a wall moved by hand
     double radius = 0;              // (walls() is writable) gets its list built again
     size_t triangles = 0;
+    double triangle_checksum = 0;  // of the vertices, so triangles replaced in place are seen
     bool valid = false;
   };
   void build_wall_list(size_t wi);
@@ -194,6 +195,7 @@ class World {
   double energy_start_J_ = 0, work_in_J_ = 0, energy_floor_J_ = 0;
   bool energy_started_ = false;
   int energy_walls_ = -1;  // walls present when the budget started
+  std::vector<std::pair<size_t, Eigen::Vector3d>> hand_moves_;  // this step's, for the work
   double potential_energy_J() const;
   void check_energy();
 };
