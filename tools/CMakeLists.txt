@@ -9,6 +9,7 @@ add_executable(rockclump
   src/cmd_experiment.cpp
   src/cmd_sweep.cpp
   src/cmd_study.cpp
+  src/experiment_jobs.cpp
   src/library_builder.cpp
   src/cmd_run.cpp
   src/report.cpp

@@ -20,6 +20,10 @@ struct ExportTemplate {
   double min_radius_m = 0, max_radius_m = 0;
 };
 
+// Per-sphere masses matching the template's mass and centre of mass (point_masses); an
+// ExportError naming the template where none can.
+std::vector<double> centred_point_masses(const ExportTemplate& t);
+
 // One entry per library template with the requested N, in library order.
 std::vector<ExportTemplate> export_templates(const Library& lib, const ExportOptions& opt);
 

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "clumplib/point_masses.h"
 #include "export_common.h"
 
 namespace clumplib::detail {
@@ -46,13 +45,7 @@ std::vector<ExportedFile> export_lammps(const Library& lib, const ExportOptions&
   std::ostringstream mols;
   double bound = 0;
   for (const auto& t : ts) {
-    std::vector<double> m;
-    try {
-      m = point_masses(t.body.spheres, t.body.mass_kg, Eigen::Vector3d::Zero());
-    } catch (const std::invalid_argument& e) {
-      throw ExportError("template " + t.source->name + ": " + e.what() +
-                        " (use more spheres per clump)");
-    }
+    const std::vector<double> m = centred_point_masses(t);
     bound = std::max(bound, t.bounding_radius_m);
     const Eigen::Matrix3d& I = t.body.inertia_kgm2;
     std::ostringstream f;

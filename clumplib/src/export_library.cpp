@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "clumplib/atomic_write.h"
+#include "clumplib/point_masses.h"
 #include "export_common.h"
 
 namespace clumplib {
@@ -80,6 +81,15 @@ std::vector<ExportTemplate> export_templates(const Library& lib, const ExportOpt
     for (size_t j = 0; j < i; ++j)
       if (out[j].id == out[i].id) out[i].id += "_" + std::to_string(i + 1);
   return out;
+}
+
+std::vector<double> centred_point_masses(const ExportTemplate& t) {
+  try {
+    return point_masses(t.body.spheres, t.body.mass_kg, Eigen::Vector3d::Zero());
+  } catch (const std::invalid_argument& e) {
+    throw ExportError("template " + t.source->name + ": " + e.what() +
+                      " (use more spheres per clump)");
+  }
 }
 
 double restitution_from_damping_ratio(double beta) {

@@ -50,12 +50,7 @@ std::vector<ExportedFile> export_yade(const Library& lib, const ExportOptions& o
       m = point_masses(t.body.spheres, t.body.mass_kg, Eigen::Vector3d::Zero(),
                        &t.body.principal_axes);
     } catch (const std::invalid_argument&) {
-      try {
-        m = point_masses(t.body.spheres, t.body.mass_kg, Eigen::Vector3d::Zero());
-      } catch (const std::invalid_argument& e) {
-        throw ExportError("template " + t.source->name + ": " + e.what() +
-                          " (use more spheres per clump)");
-      }
+      m = centred_point_masses(t);
       Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
       for (size_t i = 0; i < m.size(); ++i) {
         const Sphere& s = t.body.spheres[i];

@@ -11,6 +11,7 @@
 #include "dem/checkpoint.h"
 #include "dem/dem_error.h"
 #include "dem/run_scenario.h"
+#include "vtk_snapshot.h"
 
 namespace dem {
 namespace {
@@ -29,27 +30,31 @@ void append_rows(std::FILE* f, const World& w) {
   }
 }
 
-void write_vtk(const std::string& path, const World& w) {
-  std::ostringstream s;
-  s.precision(9);
-  s << "# vtk DataFile Version 3.0\nrockclump spheres t=" << w.time_s()
-    << "\nASCII\nDATASET POLYDATA\nPOINTS " << w.sphere_count() << " double\n";
-  for (size_t k = 0; k < w.sphere_count(); ++k) {
-    const Eigen::Vector3d p = w.sphere_position(k);
-    s << p.x() << " " << p.y() << " " << p.z() << "\n";
-  }
-  s << "POINT_DATA " << w.sphere_count() << "\nSCALARS radius_m double 1\nLOOKUP_TABLE default\n";
-  for (size_t k = 0; k < w.sphere_count(); ++k) s << w.sphere_radius(k) << "\n";
-  s << "SCALARS body int 1\nLOOKUP_TABLE default\n";
-  for (size_t k = 0; k < w.sphere_count(); ++k) s << w.sphere_body(k) << "\n";
-  clumplib::atomic_write(path, s.str());
-}
-
 int64_t every(double interval, double dt) {
   return std::max<int64_t>(1, std::llround(interval / dt));
 }
 
 }  // namespace
+
+void write_vtk(const std::string& path, const World& w, const std::string& title,
+               bool active_only) {
+  std::vector<size_t> ks;
+  for (size_t k = 0; k < w.sphere_count(); ++k)
+    if (!active_only || w.body_active(w.sphere_body(k))) ks.push_back(k);
+  std::ostringstream s;
+  s.precision(9);
+  s << "# vtk DataFile Version 3.0\nrockclump " << title << " t=" << w.time_s()
+    << "\nASCII\nDATASET POLYDATA\nPOINTS " << ks.size() << " double\n";
+  for (size_t k : ks) {
+    const Eigen::Vector3d p = w.sphere_position(k);
+    s << p.x() << " " << p.y() << " " << p.z() << "\n";
+  }
+  s << "POINT_DATA " << ks.size() << "\nSCALARS radius_m double 1\nLOOKUP_TABLE default\n";
+  for (size_t k : ks) s << w.sphere_radius(k) << "\n";
+  s << "SCALARS body int 1\nLOOKUP_TABLE default\n";
+  for (size_t k : ks) s << w.sphere_body(k) << "\n";
+  clumplib::atomic_write(path, s.str());
+}
 
 RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
   namespace fs = std::filesystem;
@@ -96,7 +101,7 @@ RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
   const int64_t total = std::llround(sc.duration_s / w.dt_s());
   const int64_t first = w.steps();
   if (vtk_every && first == 0)
-    write_vtk((fs::path(o.out_dir) / "vtk" / "spheres_000000.vtk").string(), w);
+    write_vtk((fs::path(o.out_dir) / "vtk" / "spheres_000000.vtk").string(), w, "spheres", false);
   const auto t0 = std::chrono::steady_clock::now();
   try {
     while (w.steps() < total) {
@@ -107,7 +112,7 @@ RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
         char name[64];
         std::snprintf(name, sizeof name, "spheres_%06lld.vtk",
                       static_cast<long long>(s / vtk_every));
-        write_vtk((fs::path(o.out_dir) / "vtk" / name).string(), w);
+        write_vtk((fs::path(o.out_dir) / "vtk" / name).string(), w, "spheres", false);
       }
       if (s % ckpt_every == 0 || s == total) {
         if (std::fflush(f) != 0 || ::fsync(fileno(f)) != 0)

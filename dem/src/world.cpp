@@ -210,17 +210,18 @@ Eigen::Vector3d World::wall_point_velocity(const Wall& w, const Eigen::Vector3d&
   return w.motion.velocity_m_s + w.motion.angular_velocity_rad_s.cross(x - c);
 }
 
-void World::update_sphere_positions() {
-  for (size_t i = 0; i < bodies_.size(); ++i) {
-    const Body& b = bodies_[i];
-    if (b.sphere_count == 1 && local_[b.first_sphere].isZero(0)) {  // a lone sphere
-      pos_[b.first_sphere] = b.x;
-      continue;
-    }
-    const Eigen::Matrix3d R = b.q.toRotationMatrix();
-    for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
-      pos_[k] = b.x + R * local_[k];
+void World::place_spheres(const Body& b) {
+  const int k0 = b.first_sphere, k1 = b.first_sphere + b.sphere_count;
+  if (b.sphere_count == 1 && local_[k0].isZero(0)) {  // a lone sphere
+    pos_[k0] = b.x;
+    return;
   }
+  const Eigen::Matrix3d R = b.q.toRotationMatrix();
+  for (int k = k0; k < k1; ++k) pos_[k] = b.x + R * local_[k];
+}
+
+void World::update_sphere_positions() {
+  for (const Body& b : bodies_) place_spheres(b);
 }
 
 double World::wall_travel_m() const {
@@ -663,16 +664,10 @@ void World::step() {
         b.q.normalize();
       }
     }
-    // The body's spheres, in the same pass (as update_sphere_positions).
-    const int k0 = b.first_sphere, k1 = b.first_sphere + b.sphere_count;
-    if (b.sphere_count == 1 && local_[k0].isZero(0)) {
-      pos_[k0] = b.x;
-    } else {
-      const Eigen::Matrix3d R = b.q.toRotationMatrix();
-      for (int k = k0; k < k1; ++k) pos_[k] = b.x + R * local_[k];
-    }
+    // The body's spheres, in the same pass.
+    place_spheres(b);
     if (active_[i])
-      for (int k = k0; k < k1; ++k)
+      for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
         worst = std::max(worst, (pos_[k] - pos_at_build_[k]).squaredNorm());
   }
   time_ += dt_;

@@ -12,6 +12,7 @@
 #include "dem/dem_error.h"
 #include "dem/experiment.h"
 #include "json_params.h"
+#include "library_builder.h"
 
 namespace rockclump_cli {
 
@@ -58,12 +59,7 @@ Runner add_experiment(CLI::App& app) {
     dem::Properties props;
     if (!load_properties(a->props, props)) return kExitBadInput;
     clumplib::Library lib;
-    try {
-      lib = clumplib::read_library(a->library);
-    } catch (const clumplib::LibraryError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return kExitBadInput;
-    }
+    if (!read_library_or_report(a->library, lib)) return kExitBadInput;
     if (a->particles < 0)
       return print_error("--particles", "must not be negative", "e.g. 200"), kExitBadInput;
     if (a->seeds < 1) return print_error("--seeds", "must be at least 1", ""), kExitBadInput;

@@ -52,12 +52,7 @@ int export_library_command(const std::string& file, const std::string& target, i
   opt.spheres = n;
   opt.pour_count = pour;
   clumplib::Library L;
-  try {
-    L = clumplib::read_library(file);
-  } catch (const clumplib::LibraryError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  if (!read_library_or_report(file, L)) return kExitBadInput;
   if (to == clumplib::ExportTarget::vtk) attach_meshes(L, opt);
   std::vector<clumplib::ExportedFile> files;
   try {
@@ -117,12 +112,7 @@ Runner add_library(CLI::App& app) {
                                     a->out);
     if (show->parsed()) {
       clumplib::Library L;
-      try {
-        L = clumplib::read_library(a->show_file);
-      } catch (const clumplib::LibraryError& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitBadInput;
-      }
+      if (!read_library_or_report(a->show_file, L)) return kExitBadInput;
       // Volume error against N per class: medians.
       std::map<std::string, std::map<int, std::vector<double>>> err;
       for (const auto& t : L.templates)

@@ -2,14 +2,11 @@
 //   [-o DIR]: the study's question of how clump accuracy shows in the bulk response: fill,
 // repose and compression for 10, 35 and 75 spheres per clump under each mass model, beside the
 // study's figures (Coetzee & Nel 2014, sec. 3.2.1, uncorrected mass).
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -19,7 +16,9 @@
 #include "commands.h"
 #include "dem/dem_error.h"
 #include "dem/experiment.h"
+#include "experiment_jobs.h"
 #include "json_params.h"
+#include "library_builder.h"
 
 namespace rockclump_cli {
 
@@ -41,34 +40,26 @@ Runner add_study(CLI::App& app) {
     if (a->which != "clump-accuracy")
       return print_error(a->which, "unknown study", "clump-accuracy"), kExitBadInput;
     nlohmann::json base;
-    clumplib::Library lib;
     try {
       base = read_json_file(a->props);
-      lib = clumplib::read_library(a->library);
     } catch (const dem::DemError& e) {
       return print_located_error(e.what(), e.hint()), kExitBadInput;
-    } catch (const clumplib::LibraryError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return kExitBadInput;
     }
+    clumplib::Library lib;
+    if (!read_library_or_report(a->library, lib)) return kExitBadInput;
     const std::vector<std::string> models = {"uncorrected", "union", "mesh"};
     const std::vector<int> Ns = {10, 35, 75};
     const std::vector<std::string> tests = {"fill", "repose", "compression"};
-    struct Job {
-      std::string model, test;
-      int n;
-      dem::Properties props;
-      dem::ExperimentResult result;
-      std::string error;
-    };
-    std::vector<Job> jobs;
+    std::vector<ExperimentJob> jobs;
     for (const auto& m : models)
       for (int n : Ns)
         for (const auto& t : tests) {
           nlohmann::json j = base;
           j["mass_model"] = m;
           j["spheres_per_clump"] = n;
-          Job job{m, t, n, {}, {}, {}};
+          ExperimentJob job;
+          job.experiment = t;
+          job.label = m + ", " + std::to_string(n) + " spheres, " + t;
           try {
             job.props = dem::read_properties(json_to_params(j, a->props));
           } catch (const dem::DemError& e) {
@@ -76,32 +67,15 @@ Runner add_study(CLI::App& app) {
           }
           jobs.push_back(job);
         }
-    std::unique_ptr<tbb::global_control> limit;
-    if (a->jobs > 0)
-      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    a->jobs);
-    std::mutex io;
-    size_t done = 0;
-    tbb::parallel_for(size_t(0), jobs.size(), [&](size_t i) {
-      dem::ExperimentOptions o;
-      o.particles = a->particles;
-      o.seeds = a->seeds;
-      try {
-        jobs[i].result = dem::run_experiment(jobs[i].test, lib, jobs[i].props, o);
-      } catch (const dem::DemError& e) {
-        jobs[i].error = e.what();
-      }
-      std::lock_guard<std::mutex> lock(io);
-      std::fprintf(stderr, "[%zu/%zu] %s, %d spheres, %s\n", ++done, jobs.size(),
-                   jobs[i].model.c_str(), jobs[i].n, jobs[i].test.c_str());
-    });
+    run_experiment_jobs(jobs, lib, a->particles, a->seeds, a->jobs);
     // The study's uncorrected figures (FACTS.md).
     const std::map<int, std::array<double, 4>> study = {{10, {2117.1, 51.8, 38.4, 2.15}},
                                                         {35, {3228.8, 50.7, 38.4, 2.08}},
                                                         {75, {4290.8, 50.0, 37.6, 2.34}}};
     auto get = [&](const std::string& m, int n, const std::string& t, const std::string& key) {
+      const std::string label = m + ", " + std::to_string(n) + " spheres, " + t;
       for (const auto& j : jobs)
-        if (j.model == m && j.n == n && j.test == t && j.error.empty()) return j.result.scalar(key);
+        if (j.label == label && j.error.empty()) return j.result.scalar(key);
       return std::numeric_limits<double>::quiet_NaN();
     };
     std::ostringstream csv;
@@ -146,8 +120,7 @@ Runner add_study(CLI::App& app) {
     for (const auto& j : jobs)
       if (!j.error.empty()) {
         ++failed;
-        std::cerr << "error: " << a->library << ": " << j.model << ", " << j.n << " spheres, "
-                  << j.test << ": " << j.error << "\n";
+        std::cerr << "error: " << a->library << ": " << j.label << ": " << j.error << "\n";
       }
     if (!a->out.empty()) {
       std::filesystem::create_directories(a->out);

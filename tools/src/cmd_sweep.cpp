@@ -4,14 +4,11 @@
 // list of numbers or names; KEY is a dotted path into the properties (contact.friction). Writes
 // DIR/sweep.csv, DIR/sweep.json and DIR/sweep.png (the study's Fig. 6 form: the experiment's
 // first result against the first varied key, a line per value of the others).
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -21,7 +18,9 @@
 #include "commands.h"
 #include "dem/dem_error.h"
 #include "dem/experiment.h"
+#include "experiment_jobs.h"
 #include "json_params.h"
+#include "library_builder.h"
 
 namespace rockclump_cli {
 namespace {
@@ -119,12 +118,7 @@ Runner add_sweep(CLI::App& app) {
       return print_located_error(e.what(), e.hint()), kExitBadInput;
     }
     clumplib::Library lib;
-    try {
-      lib = clumplib::read_library(a->library);
-    } catch (const clumplib::LibraryError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return kExitBadInput;
-    }
+    if (!read_library_or_report(a->library, lib)) return kExitBadInput;
     // The grid, each point's properties validated before anything runs.
     std::vector<std::vector<nlohmann::json>> points(1);
     for (const Axis& ax : axes) {
@@ -136,7 +130,7 @@ Runner add_sweep(CLI::App& app) {
         }
       points = next;
     }
-    std::vector<dem::Properties> props(points.size());
+    std::vector<ExperimentJob> jobs(points.size());
     for (size_t i = 0; i < points.size(); ++i) {
       nlohmann::json j = base;
       std::string label;
@@ -144,42 +138,25 @@ Runner add_sweep(CLI::App& app) {
         set_path(j, axes[k].key, points[i][k]);
         label += (k ? ", " : "") + axes[k].key + "=" + text_of(points[i][k]);
       }
+      jobs[i].experiment = a->experiment;
+      jobs[i].label = label;
       try {
-        props[i] = dem::read_properties(json_to_params(j, a->props + " [" + label + "]"));
+        jobs[i].props = dem::read_properties(json_to_params(j, a->props + " [" + label + "]"));
       } catch (const dem::DemError& e) {
         return print_located_error(e.what(), e.hint()), kExitBadInput;
       }
     }
-    std::unique_ptr<tbb::global_control> limit;
-    if (a->jobs > 0)
-      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    a->jobs);
-    std::vector<dem::ExperimentResult> results(points.size());
-    std::vector<std::string> errors(points.size());
-    std::mutex io;
-    size_t done = 0;
-    tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
-      dem::ExperimentOptions o;
-      o.particles = a->particles;
-      o.seeds = a->seeds;
-      try {
-        results[i] = dem::run_experiment(a->experiment, lib, props[i], o);
-      } catch (const dem::DemError& e) {
-        errors[i] = e.what();
-      }
-      std::lock_guard<std::mutex> lock(io);
-      std::fprintf(stderr, "[%zu/%zu] done\n", ++done, points.size());
-    });
+    run_experiment_jobs(jobs, lib, a->particles, a->seeds, a->jobs);
     std::ostringstream csv;
     nlohmann::json js = nlohmann::json::array();
     std::vector<std::string> names;
-    for (const auto& r : results)
-      if (!r.scalars.empty()) {
-        for (const auto& [k, v] : r.scalars) names.push_back(k);
+    for (const auto& job : jobs)
+      if (!job.result.scalars.empty()) {
+        for (const auto& [k, v] : job.result.scalars) names.push_back(k);
         break;
       }
     if (names.empty()) {
-      print_error(a->library, "no grid point ran: " + errors[0], "");
+      print_error(a->library, "no grid point ran: " + jobs[0].error, "");
       return kExitBadInput;
     }
     for (const Axis& ax : axes) csv << ax.key << ",";
@@ -192,17 +169,17 @@ Runner add_sweep(CLI::App& app) {
         csv << text_of(points[i][k]) << ",";
         row[axes[k].key] = points[i][k];
       }
-      if (!errors[i].empty()) {
+      if (!jobs[i].error.empty()) {
         ++failed;
-        row["error"] = errors[i];
-        std::cerr << "error: " << a->props << ": grid point " << i << ": " << errors[i] << "\n";
+        row["error"] = jobs[i].error;
+        std::cerr << "error: " << a->props << ": grid point " << i << ": " << jobs[i].error << "\n";
       }
       for (size_t k = 0; k < names.size(); ++k) {
-        const double v = errors[i].empty() ? results[i].scalar(names[k]) : NAN;
+        const double v = jobs[i].error.empty() ? jobs[i].result.scalar(names[k]) : NAN;
         char buf[32];
         std::snprintf(buf, sizeof buf, "%.6g", v);
         csv << buf << (k + 1 < names.size() ? "," : "\n");
-        if (errors[i].empty()) row[names[k]] = v;
+        if (jobs[i].error.empty()) row[names[k]] = v;
       }
       js.push_back(row);
     }
@@ -231,8 +208,8 @@ Runner add_sweep(CLI::App& app) {
           title += (k > 1 ? ", " : "") + axes[k].key + " = " + text_of(points[g][k]);
         blocks << "$g" << g << " << EOD\n";
         for (size_t i = g; i < points.size(); i += groups)
-          if (errors[i].empty())
-            blocks << points[i][0].get<double>() << " " << results[i].scalar(names[0]) << "\n";
+          if (jobs[i].error.empty())
+            blocks << points[i][0].get<double>() << " " << jobs[i].result.scalar(names[0]) << "\n";
         blocks << "EOD\n";
         plot << (g ? ", " : "") << "$g" << g << " using 1:2 with linespoints lw 2 pt 7 title '"
              << (title.empty() ? names[0] : title) << "'";

@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 
+#include "clumplib/library_io.h"
 #include "json_params.h"
 #include "meshio/check_mesh.h"
 #include "meshio/load_mesh.h"
@@ -102,6 +103,16 @@ void attach_meshes(const clumplib::Library& L, clumplib::ExportOptions& opt) {
     } catch (const meshio::MeshError& e) {
       std::cerr << "note: " << t.source << ": source mesh not exported: " << e.what() << "\n";
     }
+  }
+}
+
+bool read_library_or_report(const std::string& file, clumplib::Library& out) {
+  try {
+    out = clumplib::read_library(file);
+    return true;
+  } catch (const clumplib::LibraryError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return false;
   }
 }
 

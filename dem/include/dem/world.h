@@ -136,6 +136,7 @@ class World {
     Eigen::Vector3d force, torque_i, torque_j;
     bool active;
   };
+  void place_spheres(const Body& b);  // its spheres' world positions into pos_
   void update_sphere_positions();
   double wall_travel_m() const;
   void rebuild_neighbours();

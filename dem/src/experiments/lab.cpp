@@ -4,10 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
-#include <sstream>
 #include <unordered_map>
 
-#include "clumplib/atomic_write.h"
+#include "../vtk_snapshot.h"
 #include "dem/dem_error.h"
 #include "dem/insert_clumps.h"
 
@@ -195,24 +194,8 @@ Packing sample_packing(const Run& run, const Eigen::Vector3d& lo, const Eigen::V
 
 void snapshot(const Run& run, const ExperimentOptions& o, const std::string& name) {
   if (o.out_dir.empty()) return;
-  const World& w = run.world;
-  std::vector<size_t> ks;
-  for (size_t k = 0; k < w.sphere_count(); ++k)
-    if (w.body_active(w.sphere_body(k))) ks.push_back(k);
-  std::ostringstream s;
-  s.precision(9);
-  s << "# vtk DataFile Version 3.0\nrockclump " << name << " t=" << w.time_s()
-    << "\nASCII\nDATASET POLYDATA\nPOINTS " << ks.size() << " double\n";
-  for (size_t k : ks) {
-    const Eigen::Vector3d p = w.sphere_position(k);
-    s << p.x() << " " << p.y() << " " << p.z() << "\n";
-  }
-  s << "POINT_DATA " << ks.size() << "\nSCALARS radius_m double 1\nLOOKUP_TABLE default\n";
-  for (size_t k : ks) s << w.sphere_radius(k) << "\n";
-  s << "SCALARS body int 1\nLOOKUP_TABLE default\n";
-  for (size_t k : ks) s << w.sphere_body(k) << "\n";
   std::filesystem::create_directories(o.out_dir);
-  clumplib::atomic_write((std::filesystem::path(o.out_dir) / (name + ".vtk")).string(), s.str());
+  write_vtk((std::filesystem::path(o.out_dir) / (name + ".vtk")).string(), run.world, name, true);
 }
 
 double mean(const std::vector<double>& v) {

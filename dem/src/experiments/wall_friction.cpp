@@ -73,7 +73,9 @@ ExperimentResult wall_friction(const clumplib::Library& lib, const Properties& p
   const double g = 9.81;
   w.set_gravity(Eigen::Vector3d(0, 0, -g));
   w.run_until(0.3);  // settle on the plate
-  auto tilt = [&](double theta0, double rate_deg_s, double t0, World::State* saves,
+  // Turns gravity from theta0 at the given rate until the body has slid a tenth of a sphere
+  // radius; returns that angle. states, when given, gets the state at every degree.
+  auto tilt = [&](double theta0, double rate_deg_s, double t0,
                   std::vector<std::pair<double, World::State>>* states) {
     const double x0 = w.bodies()[b].x.x();
     double next_save = theta0;
@@ -90,17 +92,16 @@ ExperimentResult wall_friction(const clumplib::Library& lib, const Properties& p
       for (int i = 0; i < 10; ++i) w.step();
       if (w.bodies()[b].x.x() - x0 > 0.1 * rmean) return theta;
     }
-    (void)saves;
   };
   std::vector<std::pair<double, World::State>> states;
-  const double rough = tilt(0, 10, w.time_s(), nullptr, &states);
+  const double rough = tilt(0, 10, w.time_s(), &states);
   // Back to 4 degrees before the rough onset, then slowly.
   size_t back = 0;
   for (size_t i = 0; i < states.size(); ++i)
     if (states[i].first <= rough - 4 * M_PI / 180) back = i;
   const double theta_back = states.empty() ? 0 : states[back].first;
   if (!states.empty()) w.load_state(states[back].second);
-  const double onset = tilt(theta_back, 1, w.time_s(), nullptr, nullptr);
+  const double onset = tilt(theta_back, 1, w.time_s(), nullptr);
   ExperimentResult r;
   r.scalars = {{"angle_deg", onset * 180 / M_PI},
                {"friction_coefficient", std::tan(onset)},

@@ -1,0 +1,36 @@
+#include "experiment_jobs.h"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <cstdio>
+#include <memory>
+#include <mutex>
+
+#include "dem/dem_error.h"
+
+namespace rockclump_cli {
+
+void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Library& lib,
+                         int particles, int seeds, int parallel) {
+  std::unique_ptr<tbb::global_control> limit;
+  if (parallel > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  parallel);
+  std::mutex io;
+  size_t done = 0;
+  tbb::parallel_for(size_t(0), jobs.size(), [&](size_t i) {
+    dem::ExperimentOptions o;
+    o.particles = particles;
+    o.seeds = seeds;
+    try {
+      jobs[i].result = dem::run_experiment(jobs[i].experiment, lib, jobs[i].props, o);
+    } catch (const dem::DemError& e) {
+      jobs[i].error = e.what();
+    }
+    std::lock_guard<std::mutex> lock(io);
+    std::fprintf(stderr, "[%zu/%zu] %s\n", ++done, jobs.size(), jobs[i].label.c_str());
+  });
+}
+
+}  // namespace rockclump_cli

@@ -1,0 +1,26 @@
+// Many experiment runs at once (rockclump sweep and study): orchestration only, the physics is
+// dem's.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "clumplib/Library.h"
+#include "dem/experiment.h"
+
+namespace rockclump_cli {
+
+struct ExperimentJob {
+  std::string experiment;  // fill, repose, ...
+  dem::Properties props;
+  std::string label;  // for the progress line
+  dem::ExperimentResult result;
+  std::string error;  // empty when it ran
+};
+
+// Runs every job in parallel (at most `parallel` at once; 0: all cores), each with the given
+// reduced size and seeds, printing "[k/n] label" as each ends. A job that fails keeps its
+// error; the others go on.
+void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Library& lib,
+                         int particles, int seeds, int parallel);
+
+}  // namespace rockclump_cli
