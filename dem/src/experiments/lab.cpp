@@ -117,9 +117,11 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
 
 void settle(Run& run, double t_max_s, double v_m_s, double z_remove_m) {
   World& w = run.world;
-  const double t_end = w.time_s() + t_max_s;
-  while (w.time_s() < t_end) {
-    w.run_until(std::min(t_end, w.time_s() + 0.01));
+  // Targets advance by themselves: run_until stops within half a step of its target, so a loop
+  // on time_s() < t_end could wait forever for the last half step.
+  const double t_start = w.time_s();
+  for (int k = 1; t_start + 0.01 * (k - 1) < t_start + t_max_s; ++k) {
+    w.run_until(std::min(t_start + t_max_s, t_start + 0.01 * k));
     // Settled when the root-mean-square speed of the clumps' surfaces is below v: one clump
     // rocking in a gap must not keep a whole bed waiting.
     double sum = 0;
