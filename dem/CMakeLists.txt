@@ -21,6 +21,7 @@ add_library(dem STATIC
   src/experiments/repose.cpp
   src/experiments/compression.cpp
   src/experiments/wall_friction.cpp
-  src/experiments/hopper.cpp)
+  src/experiments/hopper.cpp
+  src/experiments/roll_off.cpp)
 target_include_directories(dem PUBLIC include PRIVATE src)
 target_link_libraries(dem PUBLIC clumplib Eigen3::Eigen PRIVATE TBB::tbb)

@@ -96,7 +96,7 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
   hold(preload);
   const double z0 = w.walls()[lid_id].point_m.z();
   Curve curve{"load_displacement", {"cycle", "loading", "load_N", "displacement_m"}, {}};
-  std::vector<double> slopes;
+  std::vector<double> slopes, stiffening;
   for (int cycle = 1; cycle <= 3; ++cycle) {
     std::vector<double> x, y;
     for (int k = 1; k <= 5; ++k) {
@@ -110,15 +110,20 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
       curve.rows.push_back({double(cycle), 0, f, z0 - w.walls()[lid_id].point_m.z()});
     }
     if (o.progress) o.progress("cycle " + std::to_string(cycle));
-    if (cycle >= 2) slopes.push_back(line_fit(x, y).first);
+    if (cycle >= 2) {
+      slopes.push_back(line_fit(x, y).first);
+      // The curve's shape: secant stiffness over the upper loads (30 to 50 kg) over that of
+      // the lower (10 to 30 kg). Linear contacts give about 1 (the packing stiffens a little as
+      // contacts are recruited); Hertzian contacts, whose stiffness grows as F^(1/3), about
+      // (40/20)^(1/3) = 1.26.
+      stiffening.push_back(((y[4] - y[2]) / (x[4] - x[2])) / ((y[2] - y[0]) / (x[2] - x[0])));
+    }
   }
   ExperimentResult r;
   const double K = mean(slopes);
-  r.scalars = {{"bulk_stiffness_N_m", K},
-               {"bulk_stiffness_full_size_N_m", K / s},
-               {"max_displacement_m", curve.rows[4][3]},
-               {"cylinder_radius_m", R},
-               {"cylinder_height_m", H}};
+  r.scalars = {{"bulk_stiffness_N_m", K},        {"bulk_stiffness_full_size_N_m", K / s},
+               {"stiffening", mean(stiffening)}, {"max_displacement_m", curve.rows[4][3]},
+               {"cylinder_radius_m", R},         {"cylinder_height_m", H}};
   r.curves.push_back(curve);
   int n = 0;
   for (int b : run.bodies) n += w.body_active(b);

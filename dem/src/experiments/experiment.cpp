@@ -23,7 +23,8 @@ const std::vector<std::pair<std::string, Fn>>& registry() {
       {"repose", lab::repose},
       {"compression", lab::compression},
       {"wall-friction", lab::wall_friction},
-      {"hopper", lab::hopper}};
+      {"hopper", lab::hopper},
+      {"roll-off", lab::roll_off}};
   return table;
 }
 

@@ -77,5 +77,7 @@ ExperimentResult wall_friction(const clumplib::Library&, const Properties&,
                                const ExperimentOptions&, uint64_t seed);
 ExperimentResult hopper(const clumplib::Library&, const Properties&, const ExperimentOptions&,
                         uint64_t seed);
+ExperimentResult roll_off(const clumplib::Library&, const Properties&, const ExperimentOptions&,
+                          uint64_t seed);
 
 }  // namespace dem::lab
