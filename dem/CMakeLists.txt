@@ -1,5 +1,12 @@
 # dem: the rigid-clump DEM. Includes clumplib only (plus Eigen and TBB): walls come in as plain
 # triangles, never as CGAL, assimp or OpenVDB types.
+# Calibration optimises on a surrogate with NLopt (the C++ build, as shapefit).
+find_package(NLopt REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+if(TARGET NLopt::nlopt_cxx)
+  set(ROCKCLUMP_NLOPT NLopt::nlopt_cxx)
+else()
+  set(ROCKCLUMP_NLOPT NLopt::nlopt)
+endif()
 add_library(dem STATIC
   src/params.cpp
   src/world.cpp
@@ -22,6 +29,12 @@ add_library(dem STATIC
   src/experiments/compression.cpp
   src/experiments/wall_friction.cpp
   src/experiments/hopper.cpp
-  src/experiments/roll_off.cpp)
+  src/experiments/roll_off.cpp
+  src/calibration/microproperties.cpp
+  src/calibration/measured.cpp
+  src/calibration/virtual_lab.cpp
+  src/calibration/surrogate.cpp
+  src/calibration/calibrate.cpp
+  src/calibration/diagnose.cpp)
 target_include_directories(dem PUBLIC include PRIVATE src)
-target_link_libraries(dem PUBLIC clumplib Eigen3::Eigen PRIVATE TBB::tbb)
+target_link_libraries(dem PUBLIC clumplib Eigen3::Eigen PRIVATE TBB::tbb ${ROCKCLUMP_NLOPT})

@@ -1,0 +1,48 @@
+// The virtual lab (docs/calibration.md): runs the experiments a set of responses needs with
+// given microproperties and reports each response's mean and seed-to-seed spread, in the same
+// keys as a measured-data file. measure() turns that into a measured-data file with a known truth.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "clumplib/Library.h"
+#include "dem/measured.h"
+#include "dem/microproperties.h"
+
+namespace dem {
+
+struct LabOptions {
+  int particles = 60;  // per experiment (0: full size)
+  int seeds = 1;       // insertion seeds seed, seed + 1, ...
+  uint64_t seed = 1;
+  int jobs = 1;  // experiments run side by side (each on one thread)
+  std::function<void(const std::string&)> progress;
+};
+
+struct LabResult {
+  std::map<std::string, double> value;   // key experiment.quantity -> mean over the seeds
+  std::map<std::string, double> spread;  // standard deviation over the seeds (0 for one seed)
+  std::vector<MeasuredCurve> curves;     // of the first seed
+  int seeds = 1;                         // the seeds each value is the mean of
+  double wall_s = 0;
+};
+
+// Inputs: library, microproperties, the response keys wanted (experiment.quantity), options.
+// Output: the simulated responses; material.particle_density_kg_m3 is the microproperty
+// itself (the density the model gives the rock). Throws DemError for an unknown key or a run
+// that fails.
+LabResult run_lab(const clumplib::Library& lib, const Microproperties& m,
+                  const std::vector<std::string>& keys, const LabOptions& o);
+
+// Inputs: as run_lab, plus measurement noise: each scalar is multiplied by (1 + e), e drawn
+// from N(0, noise_pct / 100) with noise_seed. Output: a measured-data file whose uncertainty
+// is the standard error over the seeds combined with the noise level and a floor per quantity
+// (docs/calibration.md), curves of the first seed.
+MeasuredData measure(const clumplib::Library& lib, const Microproperties& m,
+                     const std::vector<std::string>& keys, const LabOptions& o, double noise_pct,
+                     uint64_t noise_seed);
+
+}  // namespace dem

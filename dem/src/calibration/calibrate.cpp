@@ -1,0 +1,273 @@
+#include "dem/calibrate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlopt.hpp>
+
+#include "calibration_util.h"
+#include "dem/dem_error.h"
+
+namespace dem {
+
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+const Response& need(const MeasuredData& d, const std::string& key) {
+  const Response* r = d.find(key);
+  if (!r) throw DemError("the measured data has no " + key, "add it, or calibrate without it");
+  return *r;
+}
+
+// All the measured responses the lab can simulate.
+std::vector<std::string> simulated_keys(const MeasuredData& d) {
+  std::vector<std::string> k;
+  for (const Response& r : d.responses) k.push_back(r.key());
+  return k;
+}
+
+// Residual of a simulated value in units of its uncertainty (in the surrogate's scale).
+double z_score(const Response& r, double simulated, double sigma) {
+  if (log_response(r.key()))
+    return (transform(r.key(), simulated) - transform(r.key(), r.value)) /
+           (sigma / std::abs(r.value));
+  return (simulated - r.value) / sigma;
+}
+
+void fill_tables(CalibrationResult& c, const MeasuredData& d,
+                 const std::vector<std::string>& params, const std::vector<std::string>& fitted) {
+  for (const std::string& p : params)
+    c.microproperties.push_back({p, c.initial.get(p), c.final.get(p), 0, true});
+  for (const Response& r : d.responses) {
+    CalibrationRow row{r.key(), NAN, NAN, r.value, false};
+    if (c.initial_lab.value.count(r.key())) row.initial = c.initial_lab.value.at(r.key());
+    if (c.final_lab.value.count(r.key())) row.final = c.final_lab.value.at(r.key());
+    row.fitted = std::find(fitted.begin(), fitted.end(), r.key()) != fitted.end();
+    c.responses.push_back(row);
+  }
+}
+
+}  // namespace
+
+FreeParameter free_parameter(const std::string& name) {
+  if (name == "particle_density_kg_m3") return {name, 300, 20000, true, 1.3};
+  if (name == "kn_N_m") return {name, 1e3, 1e10, true, 1.6};
+  if (name == "youngs_modulus_Pa") return {name, 1e6, 1e12, true, 3.0};
+  if (name == "friction") return {name, 0.05, 2.0, true, 1.4};
+  if (name == "damping_ratio") return {name, 0.01, 1.0, true, 2.0};
+  if (name == "rolling_friction") return {name, 0.0, 1.0, false, 0.3};
+  if (name == "wall_friction") return {name, 0.05, 2.0, true, 1.4};
+  throw DemError("unknown microproperty '" + name + "'", "");
+}
+
+double residual_sigma(const Response& r, const SeedNoise& noise, double share) {
+  const auto it = noise.find(r.key());
+  const double n = it == noise.end() ? 0.0 : it->second;
+  return std::sqrt(r.uncertainty * r.uncertainty + std::max(0.0, share) * n * n);
+}
+
+Microproperties initial_microproperties(const MeasuredData& d) {
+  Microproperties m;
+  if (const Response* r = d.find("material.particle_density_kg_m3"))
+    m.particle_density_kg_m3 = r->value;
+  if (const Response* r = d.find("repose.angle_deg")) m.friction = std::tan(r->value * M_PI / 180);
+  if (const Response* r = d.find("wall-friction.friction_coefficient")) m.wall_friction = r->value;
+  m.kn_N_m = 1.72e6;
+  m.damping_ratio = 0.05;
+  return m;
+}
+
+CalibrationResult calibrate_stepwise(const clumplib::Library& lib, const MeasuredData& d,
+                                     const Microproperties& initial,
+                                     const std::vector<std::pair<std::string, std::string>>& order,
+                                     const CalibrationOptions& o) {
+  CalibrationResult c;
+  c.method = "stepwise";
+  c.initial = initial;
+  std::vector<std::string> params, fitted;
+  for (const auto& [p, k] : order) {
+    need(d, k);
+    params.push_back(p);
+    fitted.push_back(k);
+  }
+  const std::vector<std::string> keys = simulated_keys(d);
+  c.initial_lab = run_lab(lib, initial, keys, o.lab);
+  c.runs.push_back({initial, c.initial_lab});
+  Microproperties m = initial;
+  for (int round = 1; round <= o.max_rounds && !c.converged; ++round) {
+    double largest_change = 0;
+    for (const auto& [name, key] : order) {
+      const FreeParameter p = free_parameter(name);
+      const Response& target = need(d, key);
+      const double v = m.get(name);
+      std::vector<double> u, y;
+      for (int s = -1; s <= 1; ++s) {
+        double x = p.log_scale ? v * std::pow(p.step, s) : v + s * p.step;
+        x = std::clamp(x, p.lo, p.hi);
+        Microproperties trial = m;
+        trial.set(name, x);
+        const LabResult r = run_lab(lib, trial, {key}, o.lab);
+        c.runs.push_back({trial, r});
+        u.push_back(coordinate(p, trial));
+        y.push_back(transform(key, r.value.at(key)));
+      }
+      // The straight line through the sweep, solved for the measured response.
+      double su = 0, sy = 0, suu = 0, suy = 0;
+      for (size_t i = 0; i < u.size(); ++i)
+        su += u[i], sy += y[i], suu += u[i] * u[i], suy += u[i] * y[i];
+      const double nn = static_cast<double>(u.size());
+      const double slope = (nn * suy - su * sy) / (nn * suu - su * su);
+      const double icpt = (sy - slope * su) / nn;
+      double next = v;
+      if (std::isfinite(slope) && std::abs(slope) > 1e-12) {
+        const double uc = (transform(key, target.value) - icpt) / slope;
+        // No wild extrapolation: at most two steps beyond the sweep.
+        const double lo = p.log_scale ? v / (p.step * p.step) : v - 2 * p.step;
+        const double hi = p.log_scale ? v * p.step * p.step : v + 2 * p.step;
+        next = std::clamp(from_coordinate(p, uc), std::max(lo, p.lo), std::min(hi, p.hi));
+      }
+      const double change = std::abs(next - v) / std::max(std::abs(v), 1e-12);
+      largest_change = std::max(largest_change, change);
+      c.log.push_back("round " + std::to_string(round) + ": " + name + " " + fmt("%.4g", v) +
+                      " -> " + fmt("%.4g", next) + " for " + key + " = " +
+                      fmt("%.4g", target.value) + " (sweep slope " + fmt("%.3g", slope) + ")");
+      m.set(name, next);
+    }
+    c.converged = largest_change < 0.02;
+  }
+  c.final = m;
+  c.final_lab = run_lab(lib, m, keys, o.lab);
+  c.runs.push_back({m, c.final_lab});
+  fill_tables(c, d, params, fitted);
+  return c;
+}
+
+CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredData& d,
+                                  const Microproperties& initial,
+                                  const std::vector<FreeParameter>& free,
+                                  const std::vector<std::string>& fit_keys,
+                                  const CalibrationOptions& o, const std::vector<LabRun>& previous,
+                                  const Surrogate* known) {
+  CalibrationResult c;
+  c.method = "joint";
+  c.initial = initial;
+  std::vector<const Response*> fit;
+  for (const std::string& k : fit_keys) fit.push_back(&need(d, k));
+  const std::vector<std::string> keys = simulated_keys(d);
+  std::vector<LabRun> family;
+  for (const LabRun& r : previous)
+    if (same_family(r.micro, initial)) family.push_back(r);
+  auto run = [&](const Microproperties& m) {
+    LabRun r{m, run_lab(lib, m, keys, o.lab)};
+    c.runs.push_back(r);
+    family.push_back(r);
+    return r;
+  };
+  // The design: the centre, and one step along each parameter the runs do not yet vary and
+  // `known` has no slope for.
+  const LabRun* centre = nullptr;
+  for (const LabRun& r : family) {
+    bool same = true;
+    for (const FreeParameter& p : free) same = same && r.micro.get(p.name) == initial.get(p.name);
+    if (same) centre = &r;
+  }
+  c.initial_lab = centre ? centre->lab : run(initial).lab;
+  for (const FreeParameter& p : free) {
+    bool slope_known = false;
+    for (const std::string& k : fit_keys)
+      slope_known = slope_known || (known && known->slope(k, p.name) != 0);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const LabRun& r : family) {
+      lo = std::min(lo, r.micro.get(p.name));
+      hi = std::max(hi, r.micro.get(p.name));
+    }
+    if (slope_known || hi > lo) continue;
+    Microproperties m = initial;
+    const double v = initial.get(p.name);
+    m.set(p.name, std::clamp(p.log_scale ? v * p.step : v + p.step, p.lo, p.hi));
+    run(m);
+  }
+  Microproperties best = initial;
+  LabResult best_lab = c.initial_lab;
+  for (int round = 1; round <= o.max_rounds; ++round) {
+    const Surrogate s = Surrogate::fit(family, free, keys, known);
+    // Weighted least squares on the surrogate, with a weak prior towards the start (a factor
+    // of e^1.5 in log parameters, 0.5 in linear ones) so that a parameter no response pins
+    // stays where it was instead of drifting.
+    std::vector<double> x(free.size()), lo(free.size()), hi(free.size());
+    for (size_t i = 0; i < free.size(); ++i) {
+      x[i] = coordinate(free[i], best);
+      lo[i] = free[i].log_scale ? std::log(free[i].lo) : free[i].lo;
+      hi[i] = free[i].log_scale ? std::log(free[i].hi) : free[i].hi;
+      x[i] = std::clamp(x[i], lo[i], hi[i]);
+    }
+    struct Ctx {
+      const Surrogate* s;
+      const std::vector<FreeParameter>* free;
+      const std::vector<const Response*>* fit;
+      const Microproperties* start;
+      const CalibrationOptions* o;
+    } ctx{&s, &free, &fit, &initial, &o};
+    auto objective = [](const std::vector<double>& u, std::vector<double>&, void* data) {
+      const Ctx& k = *static_cast<Ctx*>(data);
+      Microproperties m = *k.start;
+      double f = 0;
+      for (size_t i = 0; i < k.free->size(); ++i) {
+        const FreeParameter& p = (*k.free)[i];
+        m.set(p.name, from_coordinate(p, u[i]));
+        const double prior = p.log_scale ? 1.5 : 0.5;
+        const double du = (u[i] - coordinate(p, *k.start)) / prior;
+        f += du * du;
+      }
+      for (const Response* r : *k.fit) {
+        const double z = z_score(*r, k.s->predict(r->key(), m),
+                                 residual_sigma(*r, k.o->noise, 1.0 / k.o->lab.seeds));
+        f += z * z;
+      }
+      return f;
+    };
+    nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(free.size()));
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(objective, &ctx);
+    opt.set_xtol_rel(1e-8);
+    opt.set_maxeval(4000);
+    double fmin = 0;
+    try {
+      opt.optimize(x, fmin);
+    } catch (const std::exception&) {
+      // BOBYQA may stop at its round-off limit: x holds the best point found.
+    }
+    Microproperties m = initial;
+    std::string line = "round " + std::to_string(round) + ":";
+    for (size_t i = 0; i < free.size(); ++i) {
+      m.set(free[i].name, from_coordinate(free[i], x[i]));
+      line += " " + free[i].name + " " + fmt("%.4g", m.get(free[i].name));
+    }
+    const LabRun verified = run(m);
+    double worst = 0;
+    for (const Response* r : fit)
+      worst = std::max(worst, std::abs(z_score(*r, verified.lab.value.at(r->key()),
+                                               residual_sigma(*r, o.noise, 1.0 / o.lab.seeds))));
+    c.log.push_back(line + fmt(" (surrogate chi2 %.3g; verified: worst |z| %.2f)", fmin, worst));
+    best = m;
+    best_lab = verified.lab;
+    if (worst < 2) {
+      c.converged = true;
+      break;
+    }
+  }
+  c.final = best;
+  c.final_lab = best_lab;
+  std::vector<std::string> params;
+  for (const FreeParameter& p : free) params.push_back(p.name);
+  fill_tables(c, d, params, fit_keys);
+  return c;
+}
+
+}  // namespace dem

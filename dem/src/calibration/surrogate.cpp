@@ -1,0 +1,100 @@
+// The surrogate of calibrate.h: per response, a linear model in the free parameters'
+// coordinates, fitted by weighted least squares (minimum-norm where the runs do not vary a
+// parameter, so that parameter keeps a slope of 0).
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "calibration_util.h"
+#include "dem/calibrate.h"
+#include "dem/dem_error.h"
+
+namespace dem {
+
+Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<FreeParameter>& params,
+                         const std::vector<std::string>& keys, const Surrogate* known) {
+  Surrogate s;
+  s.params_ = params;
+  for (const std::string& key : keys) {
+    Model model;
+    std::vector<double> fixed(params.size(), 0.0);
+    for (size_t i = 0; i < params.size(); ++i) {
+      bool has = false;
+      if (known)
+        for (const FreeParameter& p : known->params_) has = has || p.name == params[i].name;
+      if (has)
+        fixed[i] = known->slope(key, params[i].name);
+      else
+        model.unknown.push_back(static_cast<int>(i));
+    }
+    // The runs that measured this response (a sweep runs only the test it calibrates).
+    std::vector<const LabRun*> have;
+    for (const LabRun& r : runs)
+      if (r.lab.value.count(key)) have.push_back(&r);
+    if (have.empty()) throw DemError("no run measured " + key, "an internal error");
+    const int n = static_cast<int>(have.size()), m = 1 + static_cast<int>(model.unknown.size());
+    Eigen::MatrixXd A(n, m);
+    Eigen::VectorXd y(n), w(n);
+    for (int r = 0; r < n; ++r) {
+      const LabRun& run = *have[r];
+      double yr = transform(key, run.lab.value.at(key));
+      for (size_t i = 0; i < params.size(); ++i) yr -= fixed[i] * coordinate(params[i], run.micro);
+      A(r, 0) = 1;
+      for (int j = 0; j + 1 < m; ++j) A(r, 1 + j) = coordinate(params[model.unknown[j]], run.micro);
+      y(r) = yr;
+      w(r) = std::max(1, run.lab.seeds);
+    }
+    // Centred columns: an unvaried parameter is a zero column and gets slope 0.
+    model.centre.assign(m - 1, 0.0);
+    for (int j = 0; j + 1 < m; ++j) {
+      model.centre[j] = A.col(1 + j).mean();
+      A.col(1 + j).array() -= model.centre[j];
+    }
+    const Eigen::MatrixXd Aw = w.array().sqrt().matrix().asDiagonal() * A;
+    const Eigen::VectorXd yw = w.array().sqrt().matrix().asDiagonal() * y;
+    const Eigen::VectorXd x = Aw.completeOrthogonalDecomposition().solve(yw);
+    model.inverse = (Aw.transpose() * Aw).completeOrthogonalDecomposition().pseudoInverse();
+    model.coef.assign(1 + params.size(), 0.0);
+    model.coef[0] = x(0);
+    for (int j = 0; j + 1 < m; ++j) {
+      model.coef[1 + model.unknown[j]] = x(1 + j);
+      model.coef[0] -= x(1 + j) * model.centre[j];
+    }
+    for (size_t i = 0; i < params.size(); ++i)
+      if (std::find(model.unknown.begin(), model.unknown.end(), static_cast<int>(i)) ==
+          model.unknown.end())
+        model.coef[1 + i] = fixed[i];
+    s.models_[key] = model;
+  }
+  return s;
+}
+
+double Surrogate::predict(const std::string& key, const Microproperties& m) const {
+  const auto it = models_.find(key);
+  if (it == models_.end()) throw DemError("the surrogate has no response " + key, "");
+  double y = it->second.coef[0];
+  for (size_t i = 0; i < params_.size(); ++i)
+    y += it->second.coef[1 + i] * coordinate(params_[i], m);
+  return untransform(key, y);
+}
+
+double Surrogate::leverage(const std::string& key, const Microproperties& m) const {
+  const auto it = models_.find(key);
+  if (it == models_.end()) throw DemError("the surrogate has no response " + key, "");
+  const Model& md = it->second;
+  Eigen::VectorXd a(1 + md.unknown.size());
+  a(0) = 1;
+  for (size_t j = 0; j < md.unknown.size(); ++j)
+    a(1 + j) = coordinate(params_[md.unknown[j]], m) - md.centre[j];
+  return std::max(0.0, a.dot(md.inverse * a));
+}
+
+double Surrogate::slope(const std::string& key, const std::string& param) const {
+  const auto it = models_.find(key);
+  if (it == models_.end()) return 0;
+  for (size_t i = 0; i < params_.size(); ++i)
+    if (params_[i].name == param) return it->second.coef[1 + i];
+  return 0;
+}
+
+}  // namespace dem

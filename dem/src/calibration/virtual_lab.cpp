@@ -1,0 +1,104 @@
+#include "dem/virtual_lab.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "dem/dem_error.h"
+
+namespace dem {
+
+namespace {
+
+const std::string kMaterialDensity = "material.particle_density_kg_m3";
+
+// The smallest uncertainty a measured scalar is given, whatever its repeats say: a lab reads a
+// scale to about 1 %, an inclinometer to half a degree.
+double uncertainty_floor(const std::string& quantity, double value) {
+  if (quantity.find("angle_deg") != std::string::npos) return 0.5;
+  if (quantity == "porosity" || quantity == "rolled_fraction") return 0.005;
+  if (quantity == "friction_coefficient") return 0.01;
+  if (quantity == "stiffening") return 0.02;
+  return 0.01 * std::abs(value);
+}
+
+}  // namespace
+
+LabResult run_lab(const clumplib::Library& lib, const Microproperties& m,
+                  const std::vector<std::string>& keys, const LabOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<std::string> known = measurable_responses();
+  std::vector<std::string> experiments;
+  for (const std::string& k : keys) {
+    if (std::find(known.begin(), known.end(), k) == known.end())
+      throw DemError("unknown response '" + k + "'", "docs/calibration.md lists them");
+    const std::string e = k.substr(0, k.find('.'));
+    if (e != "material" &&
+        std::find(experiments.begin(), experiments.end(), e) == experiments.end())
+      experiments.push_back(e);
+  }
+  const Properties props = to_properties(m);
+  std::vector<ExperimentResult> results(experiments.size());
+  tbb::task_arena arena(std::max(1, o.jobs));
+  arena.execute([&] {
+    tbb::parallel_for(size_t(0), experiments.size(), [&](size_t i) {
+      ExperimentOptions eo;
+      eo.particles = o.particles;
+      eo.seeds = o.seeds;
+      eo.seed = o.seed;
+      results[i] = run_experiment(experiments[i], lib, props, eo);
+    });
+  });
+  LabResult out;
+  out.seeds = o.seeds;
+  for (const std::string& k : keys) {
+    if (k == kMaterialDensity) {
+      out.value[k] = m.particle_density_kg_m3;
+      out.spread[k] = 0;
+      continue;
+    }
+    const std::string e = k.substr(0, k.find('.')), q = k.substr(k.find('.') + 1);
+    const ExperimentResult& r =
+        results[std::find(experiments.begin(), experiments.end(), e) - experiments.begin()];
+    out.value[k] = r.scalar(q);
+    out.spread[k] = o.seeds > 1 ? r.scalar(q + "_spread") : 0.0;
+    if (!std::isfinite(out.value[k]))
+      throw DemError(e + " gave no value for " + q,
+                     "the run did not reach the state it measures (e.g. no flow)");
+  }
+  for (size_t i = 0; i < experiments.size(); ++i)
+    for (const Curve& c : results[i].curves) out.curves.push_back({experiments[i], c});
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (o.progress) o.progress("lab run in " + std::to_string(out.wall_s) + " s");
+  return out;
+}
+
+MeasuredData measure(const clumplib::Library& lib, const Microproperties& m,
+                     const std::vector<std::string>& keys, const LabOptions& o, double noise_pct,
+                     uint64_t noise_seed) {
+  if (!(noise_pct >= 0 && noise_pct < 50)) throw DemError("noise must be from 0 to 50 %", "e.g. 2");
+  const LabResult lab = run_lab(lib, m, keys, o);
+  std::mt19937_64 rng(noise_seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  MeasuredData d;
+  d.source = "rockclump measure";
+  for (const std::string& k : keys) {
+    Response r;
+    r.experiment = k.substr(0, k.find('.'));
+    r.quantity = k.substr(k.find('.') + 1);
+    const double v = lab.value.at(k);
+    r.value = v * (1 + noise_pct / 100 * normal(rng));
+    const double se = lab.spread.at(k) / std::sqrt(double(o.seeds));
+    const double floor = uncertainty_floor(r.quantity, v);
+    r.uncertainty = std::sqrt(se * se + std::pow(noise_pct / 100 * v, 2) + floor * floor);
+    d.responses.push_back(r);
+  }
+  d.curves = lab.curves;
+  return d;
+}
+
+}  // namespace dem
