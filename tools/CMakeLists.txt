@@ -13,7 +13,11 @@ add_executable(rockclump
   src/library_builder.cpp
   src/cmd_run.cpp
   src/report.cpp
-  src/json_params.cpp)
+  src/json_params.cpp
+  src/measured_io.cpp
+  src/cmd_measure.cpp
+  src/cmd_calibrate.cpp
+  src/cmd_diagnose.cpp)
 target_include_directories(rockclump PRIVATE src)
 target_link_libraries(rockclump PRIVATE meshio shapefit clumplib dem TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(rockclump PRIVATE ROCKCLUMP_DEFAULT_SCANS="${PROJECT_SOURCE_DIR}/scans/default")

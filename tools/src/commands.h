@@ -15,6 +15,9 @@ Runner add_library(CLI::App& app);
 Runner add_experiment(CLI::App& app);
 Runner add_sweep(CLI::App& app);
 Runner add_study(CLI::App& app);
+Runner add_measure(CLI::App& app);
+Runner add_calibrate(CLI::App& app);
+Runner add_diagnose(CLI::App& app);
 Runner add_run(CLI::App& app);
 
 }  // namespace rockclump_cli

@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   reg(rockclump_cli::add_experiment);
   reg(rockclump_cli::add_sweep);
   reg(rockclump_cli::add_study);
+  reg(rockclump_cli::add_measure);
+  reg(rockclump_cli::add_calibrate);
+  reg(rockclump_cli::add_diagnose);
   reg(rockclump_cli::add_run);
   try {
     app.parse(argc, argv);
