@@ -158,25 +158,10 @@ double World::critical_time_step_s() const {
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const Body& b = bodies_[i];
     if (b.fixed || !active_[i]) continue;
-    // Rotation makes a clump lighter at its rim. A single contact at the point p (from the centre
-    // of mass) in direction n feels 1/m* = 1/m + (p x n)' I^-1 (p x n). Over the points
-    // p = c + r u of one sphere's surface, |I^-1/2 (p x n)| <= |I^-1/2 [c]x| + r |I^-1/2|, so
-    // 1/m* <= 1/m + (sqrt(lambda_max([c]x' I^-1 [c]x)) + r / sqrt(I_min))^2: the stiffness the
-    // worst sphere of the clump can meet, without the bounding radius' lever on the weakest axis.
-    const Eigen::Vector3d inv_I = b.principal_moments_kgm2.cwiseInverse();
-    double worst = 0;
-    for (int s = b.first_sphere; s < b.first_sphere + b.sphere_count; ++s) {
-      const Eigen::Vector3d& c = local_[s];
-      Eigen::Matrix3d C;
-      C << 0, -c.z(), c.y(), c.z(), 0, -c.x(), -c.y(), c.x(), 0;
-      const Eigen::Matrix3d M = C.transpose() * inv_I.asDiagonal() * C;
-      const double lam = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(M, Eigen::EigenvaluesOnly)
-                             .eigenvalues()
-                             .maxCoeff();
-      const double lever = std::sqrt(std::max(lam, 0.0)) + radius_[s] * std::sqrt(inv_I.maxCoeff());
-      worst = std::max(worst, lever * lever);
-    }
-    const double m_eff = 1.0 / (1.0 / b.mass_kg + worst);
+    // Rotation makes a clump lighter at its rim: m_eff = min(m, I_min / r_bound^2).
+    const double m_eff =
+        std::min(b.mass_kg, b.principal_moments_kgm2.minCoeff() /
+                                std::max(b.bounding_radius_m * b.bounding_radius_m, 1e-30));
     dt = std::min(dt, std::sqrt(m_eff / k));
   }
   return dt;
