@@ -1,0 +1,363 @@
+// Calibration and diagnosis (dem/calibrate.h, dem/diagnose.h, docs/calibration.md). The
+// surrogate against closed forms; the measured-data file; calibration recovering a known truth;
+// and the hidden-effect tests: measured data made by the virtual lab from the baseline model plus
+// one hidden change at values drawn from a seed, diagnosed without being told.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "clumplib/library_io.h"
+#include "dem/calibrate.h"
+#include "dem/dem_error.h"
+#include "dem/diagnose.h"
+#include "measured_io.h"
+#include "support/run.h"
+
+namespace {
+
+const clumplib::Library& library() {
+  static clumplib::Library lib = [] {
+    const std::string path = std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/calibration_library.json";
+    if (!std::filesystem::exists(path)) {
+      std::string files;
+      const std::string S = std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/";
+      for (const char* f :
+           {"rock_01_equant", "rock_04_equant", "rock_07_equant", "rock_09_long", "rock_13_long",
+            "rock_16_long", "rock_19_flat", "rock_24_flat", "rock_28_flat", "rock_31_intermediate",
+            "rock_40_intermediate", "rock_48_intermediate"})
+        files += " '" + S + f + ".stl'";
+      const auto r =
+          testshapes::run_rockclump("library build" + files + " -n 10 -o '" + path + "'");
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
+    return clumplib::read_library(path);
+  }();
+  return lib;
+}
+
+dem::LabRun fake_run(double rho, double mu, double bulk, double angle, int seeds = 1) {
+  dem::LabRun r;
+  r.micro.particle_density_kg_m3 = rho;
+  r.micro.friction = mu;
+  r.lab.value["fill.bulk_density_kg_m3"] = bulk;
+  r.lab.value["repose.angle_deg"] = angle;
+  r.lab.seeds = seeds;
+  return r;
+}
+
+}  // namespace
+
+// Bulk density proportional to particle density is a straight line of slope 1 in log-log; an
+// angle linear in log(friction) likewise: the surrogate must recover both exactly, predict
+// between the runs, and know that a prediction at the runs' centre averages all of them.
+TEST(Surrogate, RecoversPowerLawsExactlyAndItsLeverageAtTheCentreIsOneOverTheRuns) {
+  std::vector<dem::LabRun> runs;
+  const double rhos[] = {1500, 2000, 2600, 2000}, mus[] = {0.5, 0.5, 0.7, 0.9};
+  for (int i = 0; i < 4; ++i)
+    runs.push_back(fake_run(rhos[i], mus[i], 0.52 * rhos[i] * std::pow(mus[i], -0.1),
+                            30 + 12 * std::log(mus[i])));
+  const std::vector<dem::FreeParameter> p = {dem::free_parameter("particle_density_kg_m3"),
+                                             dem::free_parameter("friction")};
+  const auto s =
+      dem::Surrogate::fit(runs, p, {"fill.bulk_density_kg_m3", "repose.angle_deg"}, nullptr);
+  dem::Microproperties m;
+  m.particle_density_kg_m3 = 2300;
+  m.friction = 0.62;
+  EXPECT_NEAR(s.predict("fill.bulk_density_kg_m3", m), 0.52 * 2300 * std::pow(0.62, -0.1), 1e-6);
+  EXPECT_NEAR(s.predict("repose.angle_deg", m), 30 + 12 * std::log(0.62), 1e-9);
+  EXPECT_NEAR(s.slope("fill.bulk_density_kg_m3", "particle_density_kg_m3"), 1.0, 1e-9);
+  // At the centroid of the runs' coordinates the leverage is 1/n.
+  double lr = 0, lm = 0;
+  for (const auto& r : runs)
+    lr += std::log(r.micro.particle_density_kg_m3) / 4, lm += std::log(r.micro.friction) / 4;
+  m.particle_density_kg_m3 = std::exp(lr);
+  m.friction = std::exp(lm);
+  EXPECT_NEAR(s.leverage("repose.angle_deg", m), 0.25, 1e-9);
+  // A run of three seeds weighs three: the leverage at its point falls accordingly.
+  runs.push_back(fake_run(2000, 0.7, 1000, 33, 3));
+  const auto s3 = dem::Surrogate::fit(runs, p, {"repose.angle_deg"}, nullptr);
+  m.particle_density_kg_m3 = 2000;
+  m.friction = 0.7;
+  EXPECT_LT(s3.leverage("repose.angle_deg", m), 1.0 / 3 + 1e-9);
+}
+
+// An extension's family (another mass model) borrows the baseline's slopes: with one run of its
+// own the surrogate is that run shifted along the known slopes.
+TEST(Surrogate, AFamilyWithOneRunBorrowsTheBaselinesSlopes) {
+  std::vector<dem::LabRun> base = {fake_run(1500, 0.5, 800, 25), fake_run(2000, 0.5, 1066.7, 25),
+                                   fake_run(1500, 0.8, 800, 31)};
+  const std::vector<dem::FreeParameter> p = {dem::free_parameter("particle_density_kg_m3"),
+                                             dem::free_parameter("friction")};
+  const std::vector<std::string> keys = {"fill.bulk_density_kg_m3", "repose.angle_deg"};
+  const auto known = dem::Surrogate::fit(base, p, keys, nullptr);
+  std::vector<dem::LabRun> own = {fake_run(2610, 0.6, 1200, 30)};
+  own[0].micro.mass_model = "mesh";
+  const auto s = dem::Surrogate::fit(own, p, keys, &known);
+  dem::Microproperties m = own[0].micro;
+  m.friction = 0.6 * 1.6;
+  EXPECT_NEAR(s.predict("repose.angle_deg", m), 30 + 6.0 / std::log(1.6) * std::log(1.6), 1e-6);
+  EXPECT_NEAR(s.leverage("repose.angle_deg", own[0].micro), 1.0, 1e-9);
+}
+
+TEST(MeasuredFile, TheStudysDataReadsWithItsSixMeasuredValues) {
+  const auto d = rockclump_cli::read_measured(std::string(ROCKCLUMP_SOURCE_DIR) +
+                                              "/scans/study/measured.json");
+  ASSERT_NE(d.find("material.particle_density_kg_m3"), nullptr);
+  EXPECT_EQ(d.find("material.particle_density_kg_m3")->value, 2610);
+  EXPECT_EQ(d.find("fill.bulk_density_kg_m3")->value, 1357);
+  EXPECT_EQ(d.find("fill.porosity")->value, 0.48);
+  EXPECT_EQ(d.find("repose.angle_deg")->value, 36.0);
+  EXPECT_EQ(d.find("compression.bulk_stiffness_full_size_N_m")->value, 1.44e6);
+  EXPECT_EQ(d.find("wall-friction.friction_coefficient")->value, 0.62);
+  EXPECT_EQ(d.responses.size(), 6u);
+}
+
+TEST(MeasuredFile, BadFilesAreRefusedNamingThePlace) {
+  const std::string dir = std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/measured_bad";
+  std::filesystem::create_directories(dir);
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"format": "rockclump-library", "version": 1})", "/format"},
+      {R"({"format": "rockclump-measured", "version": 2})", "/version"},
+      {R"({"format": "rockclump-measured", "version": 1, "tests": {"fill": {"porosty": {"value": 0.4, "uncertainty": 0.01}}}})",
+       "/tests/fill/porosty"},
+      {R"({"format": "rockclump-measured", "version": 1, "tests": {"fill": {"porosity": {"value": 0.4, "uncertainty": 0}}}})",
+       "/tests/fill/porosity/uncertainty"},
+      {R"({"format": "rockclump-measured", "version": 1, "tests": {"fill": {"porosity": {"value": 0.4}}}})",
+       "/tests/fill/porosity"},
+      {R"({"format": "rockclump-measured", "version": 1, "tests": {"drum": {}}})", "/tests/drum"},
+      {R"({"format": "rockclump-measured", "version": 1, "material": {"particle_density_kg_m3": {"value": -5, "uncertainty": 1}}})",
+       "/material/particle_density_kg_m3"},
+      {R"({"format": "rockclump-measured", "version": 1})", "no measured response"},
+      {R"({"format": "rockclump-measured", "version": 1, "tests": {"compression": {"curves": {"load_displacement": {"columns": ["a", "b"], "rows": [[1]]}}}}})",
+       "/rows/0"},
+  };
+  int i = 0;
+  for (const auto& [text, where] : cases) {
+    const std::string f = dir + "/bad_" + std::to_string(i++) + ".json";
+    std::ofstream(f) << text;
+    try {
+      rockclump_cli::read_measured(f);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const dem::DemError& e) {
+      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+    }
+  }
+}
+
+namespace {
+
+// The virtual lab's size for these tests: small enough for the suite, large enough that the
+// effects stand above the seed-to-seed noise (docs/calibration.md; bench/ has larger runs).
+constexpr int kParticles = 40;
+
+dem::LabOptions lab(uint64_t seed) {
+  dem::LabOptions o;
+  o.particles = kParticles;
+  o.seeds = 1;
+  o.seed = seed;
+  o.jobs = 2;
+  return o;
+}
+
+std::string describe(const dem::Diagnosis& d) {
+  std::string s =
+      "cause " + d.cause + ", best " + d.best + ", gain " + std::to_string(d.score_gain) + "\n";
+  s += "  baseline score " + std::to_string(d.baseline.score) + "\n";
+  for (const auto& c : d.candidates)
+    s += "  " + c.name + " score " + std::to_string(c.score) + "\n";
+  for (const auto& f : d.findings)
+    s += "  " + f.measured.key() + ": measured " + std::to_string(f.measured.value) + " initial " +
+         std::to_string(f.initial) + " baseline " + std::to_string(f.baseline) + " (z " +
+         std::to_string(f.baseline_z) + ") extended " + std::to_string(f.extended) + " (z " +
+         std::to_string(f.extended_z) + ")\n";
+  for (const auto& p : d.patterns) s += "  - " + p + "\n";
+  return s;
+}
+
+}  // namespace
+
+// The study's procedure recovers a known truth: the virtual lab measures bulk density and wall
+// friction for particle density 2000 kg/m3 and wall friction 0.45; one pass of sweeps from the
+// study's start (2610 measured, 0.62) lands within the noise of both, and the joint
+// calibration on the sweep runs agrees.
+TEST(Calibrate, TheStudysSweepsAndTheJointFitRecoverAKnownDensityAndWallFriction) {
+  dem::Microproperties truth;
+  truth.mass_model = "mesh";
+  truth.particle_density_kg_m3 = 2000;
+  truth.wall_friction = 0.45;
+  truth.kn_N_m = 1e6;
+  const std::vector<std::string> keys = {"fill.bulk_density_kg_m3",
+                                         "wall-friction.friction_coefficient"};
+  dem::LabOptions m = lab(1001);
+  m.seeds = 2;
+  const dem::MeasuredData d = dem::measure(library(), truth, keys, m, 0, 1);
+  dem::Microproperties start = truth;
+  start.particle_density_kg_m3 = 2610;
+  start.wall_friction = 0.62;
+  dem::CalibrationOptions o;
+  o.lab = lab(1);
+  o.max_rounds = 1;
+  const auto step =
+      dem::calibrate_stepwise(library(), d, start,
+                              {{"particle_density_kg_m3", "fill.bulk_density_kg_m3"},
+                               {"wall_friction", "wall-friction.friction_coefficient"}},
+                              o);
+  EXPECT_NEAR(step.final.wall_friction, 0.45, 0.03);
+  EXPECT_NEAR(step.final.particle_density_kg_m3, 2000, 200);  // fill at 40 clumps: ~5 % noise
+  ASSERT_EQ(step.microproperties.size(), 2u);
+  EXPECT_EQ(step.microproperties[0].initial, 2610);
+  const auto joint = dem::calibrate_joint(
+      library(), d, step.final,
+      {dem::free_parameter("particle_density_kg_m3"), dem::free_parameter("wall_friction")}, keys,
+      o, step.runs);
+  EXPECT_NEAR(joint.final.wall_friction, 0.45, 0.03);
+  EXPECT_NEAR(joint.final.particle_density_kg_m3, 2000, 200);
+}
+
+// The hidden-effect tests: the truth is the baseline model (uncorrected mass, linear contact,
+// no rolling resistance) at microproperties drawn from a seed, plus one hidden change; the
+// virtual lab measures it with insertion seeds diagnose never uses.
+namespace {
+
+dem::Microproperties hidden_truth(const std::string& change, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  dem::Microproperties m;
+  m.mass_model = "uncorrected";
+  m.particle_density_kg_m3 = U(2400, 2800);
+  m.friction = U(0.55, 0.8);
+  m.kn_N_m = std::exp(U(std::log(6e5), std::log(2e6)));
+  m.damping_ratio = 0.05;
+  m.wall_friction = U(0.5, 0.7);
+  if (change == "overlap_mass") m.mass_model = "mesh";
+  if (change == "hertz_mindlin") {
+    m.normal = "hertz_mindlin";
+    m.youngs_modulus_Pa = std::exp(U(std::log(3e9), std::log(1e10)));
+  }
+  if (change == "rolling_resistance") m.rolling_friction = U(0.35, 0.6);
+  return m;
+}
+
+dem::Diagnosis diagnose_hidden(const std::string& change, uint64_t seed) {
+  const dem::Microproperties truth = hidden_truth(change, seed);
+  dem::LabOptions m = lab(1001);
+  m.seeds = 3;
+  std::vector<std::string> keys;
+  for (const auto& k : dem::measurable_responses())
+    if (k.rfind("hopper.", 0) != 0 && k != "roll-off.rolled_fraction") keys.push_back(k);
+  const dem::MeasuredData d = dem::measure(library(), truth, keys, m, 0, 1);
+  dem::DiagnoseOptions o;
+  o.lab = lab(1);
+  o.noise_seeds = 3;
+  return dem::diagnose(library(), d, o);
+}
+
+// The held-out gain on one response: the error falls by more than its noise band.
+void expect_heldout_gain(const dem::Diagnosis& d, const std::string& key) {
+  for (const auto& f : d.findings)
+    if (f.measured.key() == key) {
+      EXPECT_FALSE(f.fitted_baseline) << key;
+      EXPECT_GT(std::abs(f.baseline_error_pct) - std::abs(f.extended_error_pct), f.noise_pct)
+          << key << "\n"
+          << describe(d);
+      return;
+    }
+  ADD_FAILURE() << "no finding for " << key;
+}
+
+}  // namespace
+
+TEST(Diagnose, WithNoHiddenChangeNothingBeatsTheBaseline) {
+  const auto d = diagnose_hidden("none", 11);
+  EXPECT_EQ(d.cause, "none") << describe(d);
+}
+
+TEST(Diagnose, AClumpMassFromTheMeshIsFoundAsOverlapMass) {
+  const auto d = diagnose_hidden("overlap_mass", 12);
+  EXPECT_EQ(d.cause, "overlap_mass") << describe(d);
+  expect_heldout_gain(d, "material.particle_density_kg_m3");
+}
+
+TEST(Diagnose, HertzianContactsAreFoundByTheCompressionCurvesShape) {
+  const auto d = diagnose_hidden("hertz_mindlin", 13);
+  EXPECT_EQ(d.cause, "hertz_mindlin") << describe(d);
+  expect_heldout_gain(d, "compression.stiffening");
+}
+
+TEST(Diagnose, RollingResistanceIsFoundByTheRollOffTest) {
+  const auto d = diagnose_hidden("rolling_resistance", 14);
+  EXPECT_EQ(d.cause, "rolling_resistance") << describe(d);
+}
+
+// What the study found (FACTS.md): with the measured particle density the uncorrected clumps
+// make the bulk far too dense (56 % in the study); correcting the clump mass fixes it so that
+// 2610 kg/m3 can be used instead of a calibrated 1610. Run through the CLI, whose JSON is checked.
+TEST(Diagnose, OnTheStudysDataTheCauseIsOverlapMassAndTheMeasuredDensityCanBeUsed) {
+  library();
+  const std::string lib = std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/calibration_library.json";
+  const std::string out = std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/study_diagnosis.json";
+  const auto r = testshapes::run_rockclump(
+      "diagnose --measured '" + std::string(ROCKCLUMP_SOURCE_DIR) +
+      "/scans/study/measured.json' --library '" + lib + "' --particles " +
+      std::to_string(kParticles) + " --noise-seeds 2 --json -o '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["cause"], "overlap_mass") << j.dump(1);
+  ASSERT_TRUE(j.contains("gain") && j.contains("findings"));
+  EXPECT_GT(j["gain"]["score"].get<double>(), 10);
+  bool bulk = false;
+  for (const auto& f : j["findings"])
+    if (f["response"] == "fill.bulk_density_kg_m3") {
+      bulk = true;
+      EXPECT_GT(f["initial_error_pct"].get<double>(), 25) << j.dump(1);  // the study: +56 %
+      EXPECT_LT(std::abs(f["extended_error_pct"].get<double>()), 10) << j.dump(1);
+    }
+  EXPECT_TRUE(bulk);
+  // The baseline matches the bulk density only with a particle density far below the measured;
+  // the extension uses the measured one.
+  EXPECT_LT(j["baseline"]["properties"]["particle_density_kg_m3"].get<double>(), 0.8 * 2610);
+  for (const auto& c : j["candidates"])
+    if (c["name"] == "overlap_mass") {
+      EXPECT_EQ(c["properties"]["particle_density_kg_m3"].get<double>(), 2610);
+    }
+  // The study's tests cannot tell rolling resistance from friction: the output says so.
+  bool said = false;
+  for (const auto& n : j["notes"])
+    said = said || n.get<std::string>().find("roll-off") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+TEST(CalibrationCli, BadInputGetsOneErrorLineAndExitTwo) {
+  const std::string lib = std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/calibration_library.json";
+  library();
+  const std::string dir = std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/calibration_cli";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/bad.json")
+      << R"({"format": "rockclump-measured", "version": 1, "tests": {"fill": {"porosity": 0.4}}})";
+  std::ofstream(dir + "/ks.json")
+      << R"({"particle_density_kg_m3": 2610, "mass_model": "mesh", "spheres_per_clump": 10,
+  "contact": {"normal": "linear", "kn_N_m": 1e6, "ks_N_m": 5e5, "friction": 0.5, "damping_ratio": 0.1},
+  "wall": {"friction": 0.5}})";
+  const std::string cases[] = {
+      "diagnose --measured '" + dir + "/bad.json' --library '" + lib + "'",
+      "calibrate --measured '" + dir + "/bad.json' --library '" + lib + "' -o '" + dir + "/p.json'",
+      "measure --props '" + dir + "/ks.json' --library '" + lib + "' -o '" + dir + "/m.json'",
+      "diagnose --measured '" + std::string(ROCKCLUMP_SOURCE_DIR) +
+          "/scans/study/measured.json' --library '" + lib + "' --candidates drum",
+  };
+  for (const auto& c : cases) {
+    const auto r = testshapes::run_rockclump(c);
+    EXPECT_EQ(r.exit_code, 2) << c << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/p.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/m.json"));
+}
