@@ -203,8 +203,37 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
   out.baseline.free = base_free;
   out.baseline.fit_keys = base_fit;
   out.baseline.converged = base.converged;
-  evaluate(out.baseline, runs, nullptr, d, out.noise);
   const Surrogate base_surrogate = Surrogate::fit(runs, free, keys, nullptr);
+  // The noise pooled: the start's seed-to-seed spread (seeds - 1 degrees of freedom) with the
+  // scatter of all the baseline's runs about the surrogate (runs - fitted coefficients degrees
+  // of freedom, each run weighed by its seeds). Two seeds alone give a spread that is often off
+  // by a factor of two; the pool is steadier, and any curvature the linear surrogate misses
+  // counts as noise, which errs on the side of "not decisive".
+  for (const std::string& k : keys) {
+    auto t_scale = [&](double v) { return log_response(k) ? std::abs(v) : 1.0; };
+    const double v0 = repeat.value.at(k);
+    double ss = std::pow(repeat.spread.at(k) / t_scale(v0), 2) * (lo.seeds - 1);
+    double dof = lo.seeds - 1;
+    int rows = 0;
+    for (const LabRun& r : runs) {
+      if (!r.lab.value.count(k)) continue;
+      const double e =
+          transform(k, r.lab.value.at(k)) - transform(k, base_surrogate.predict(k, r.micro));
+      ss += std::max(1, r.lab.seeds) * e * e;
+      ++rows;
+    }
+    int varied = 0;
+    for (const FreeParameter& p : free) {
+      double lo_v = INFINITY, hi_v = -INFINITY;
+      for (const LabRun& r : runs)
+        lo_v = std::min(lo_v, r.micro.get(p.name)), hi_v = std::max(hi_v, r.micro.get(p.name));
+      varied += hi_v > lo_v;
+    }
+    dof += std::max(0, rows - 1 - varied);
+    if (dof > 0) out.noise[k] = std::sqrt(ss / dof) * t_scale(v0);
+  }
+  co.noise = out.noise;
+  evaluate(out.baseline, runs, nullptr, d, out.noise);
 
   // d. Every candidate extension, re-calibrated from the baseline's values.
   for (const Extension& e : extension_registry()) {
