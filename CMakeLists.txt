@@ -31,6 +31,14 @@ find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+# NLopt, for shapefit's clump fit and dem's calibration. Debian's libnlopt-cxx-dev installs its
+# own NLoptConfig beside the C one: take the C++ build.
+find_package(NLopt REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+if(TARGET NLopt::nlopt_cxx)
+  set(ROCKCLUMP_NLOPT NLopt::nlopt_cxx)
+else()
+  set(ROCKCLUMP_NLOPT NLopt::nlopt)
+endif()
 # OpenVDB ships its CMake module in a folder of its own.
 list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
 

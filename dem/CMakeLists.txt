@@ -1,12 +1,5 @@
 # dem: the rigid-clump DEM. Includes clumplib only (plus Eigen and TBB): walls come in as plain
 # triangles, never as CGAL, assimp or OpenVDB types.
-# Calibration optimises on a surrogate with NLopt (the C++ build, as shapefit).
-find_package(NLopt REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
-if(TARGET NLopt::nlopt_cxx)
-  set(ROCKCLUMP_NLOPT NLopt::nlopt_cxx)
-else()
-  set(ROCKCLUMP_NLOPT NLopt::nlopt)
-endif()
 add_library(dem STATIC
   src/params.cpp
   src/world.cpp

@@ -1,13 +1,6 @@
 # shapefit: descriptors, classes, clump fits and their volumes and mass models.
 # Includes meshio and clumplib only.
 find_package(OpenVDB REQUIRED)
-# Debian's libnlopt-cxx-dev installs its own NLoptConfig beside the C one: take the C++ build.
-find_package(NLopt REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
-if(TARGET NLopt::nlopt_cxx)
-  set(ROCKCLUMP_NLOPT NLopt::nlopt_cxx)
-else()
-  set(ROCKCLUMP_NLOPT NLopt::nlopt)
-endif()
 add_library(shapefit STATIC
   src/shape_class.cpp
   src/shape_descriptors.cpp

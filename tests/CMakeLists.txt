@@ -60,7 +60,7 @@ rockclump_test(test_experiments dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/t
 target_include_directories(test_experiments PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 rockclump_test(test_calibration dem/test_calibration.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp
-  ${PROJECT_SOURCE_DIR}/tools/src/measured_io.cpp)
+  ${PROJECT_SOURCE_DIR}/tools/src/measured_io.cpp ${PROJECT_SOURCE_DIR}/tools/src/library_builder.cpp)
 target_include_directories(test_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_calibration PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 rockclump_test(test_layering test_layering.cpp)

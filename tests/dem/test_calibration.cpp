@@ -17,27 +17,14 @@
 #include "dem/dem_error.h"
 #include "dem/diagnose.h"
 #include "measured_io.h"
+#include "support/rock_library.h"
 #include "support/run.h"
 
 namespace {
 
 const clumplib::Library& library() {
-  static clumplib::Library lib = [] {
-    const std::string path = std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/calibration_library.json";
-    if (!std::filesystem::exists(path)) {
-      std::string files;
-      const std::string S = std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/";
-      for (const char* f :
-           {"rock_01_equant", "rock_04_equant", "rock_07_equant", "rock_09_long", "rock_13_long",
-            "rock_16_long", "rock_19_flat", "rock_24_flat", "rock_28_flat", "rock_31_intermediate",
-            "rock_40_intermediate", "rock_48_intermediate"})
-        files += " '" + S + f + ".stl'";
-      const auto r =
-          testshapes::run_rockclump("library build" + files + " -n 10 -o '" + path + "'");
-      EXPECT_EQ(r.exit_code, 0) << r.err;
-    }
-    return clumplib::read_library(path);
-  }();
+  static const clumplib::Library lib = testshapes::default_rock_library(
+      std::string(ROCKCLUMP_TEST_CACHE_DIR) + "/calibration_library.json", "10");
   return lib;
 }
 

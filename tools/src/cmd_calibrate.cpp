@@ -80,15 +80,10 @@ Runner add_calibrate(CLI::App& app) {
   c->add_option("-o,--out", a->out, "properties file to write")->required();
   return [a]() -> int {
     dem::MeasuredData d;
-    int file_particles = 0;
-    try {
-      d = read_measured(a->measured, &file_particles);
-    } catch (const dem::DemError& e) {
-      print_located_error(e.what(), e.hint());
-      return kExitBadInput;
-    }
     clumplib::Library lib;
-    if (!read_library_or_report(a->library, lib)) return kExitBadInput;
+    int file_particles = 0;
+    if (!read_measured_and_library(a->measured, a->library, d, file_particles, lib))
+      return kExitBadInput;
     if (a->seeds < 1 || a->jobs < 1 || a->rounds < 1)
       return print_error("--seeds/--jobs/--rounds", "must be at least 1", ""), kExitBadInput;
     dem::CalibrationOptions o;

@@ -113,15 +113,10 @@ Runner add_diagnose(CLI::App& app) {
   c->add_option("-o,--out", a->out, "also write the diagnosis JSON here");
   return [a]() -> int {
     dem::MeasuredData d;
-    int file_particles = 0;
-    try {
-      d = read_measured(a->measured, &file_particles);
-    } catch (const dem::DemError& e) {
-      print_located_error(e.what(), e.hint());
-      return kExitBadInput;
-    }
     clumplib::Library lib;
-    if (!read_library_or_report(a->library, lib)) return kExitBadInput;
+    int file_particles = 0;
+    if (!read_measured_and_library(a->measured, a->library, d, file_particles, lib))
+      return kExitBadInput;
     if (a->seeds < 1 || a->jobs < 1 || a->noise_seeds < 2)
       return print_error("--seeds/--jobs/--noise-seeds", "must be at least 1 (noise: 2)", ""), 2;
     for (const auto& n : a->candidates) {

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cli_common.h"
 #include "dem/dem_error.h"
 #include "dem/properties.h"
 #include "json_params.h"
+#include "library_builder.h"
 
 namespace rockclump_cli {
 
@@ -144,6 +146,17 @@ dem::MeasuredData read_measured(const std::string& path, int* particles_out) {
   if (d.responses.empty()) throw dem::DemError(w + "holds no measured response", "");
   if (particles_out) *particles_out = particles;
   return d;
+}
+
+bool read_measured_and_library(const std::string& measured_path, const std::string& library_path,
+                               dem::MeasuredData& d, int& particles, clumplib::Library& lib) {
+  try {
+    d = read_measured(measured_path, &particles);
+  } catch (const dem::DemError& e) {
+    print_located_error(e.what(), e.hint());
+    return false;
+  }
+  return read_library_or_report(library_path, lib);
 }
 
 nlohmann::json measured_json(const dem::MeasuredData& d, int particles) {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "clumplib/Library.h"
 #include "dem/measured.h"
 #include "dem/microproperties.h"
 
@@ -12,6 +13,11 @@ namespace rockclump_cli {
 // Reads and validates a measured-data file; particles_out (may be null) gets setup.particles
 // (0: a full-size lab). Throws dem::DemError with `FILE: /pointer: what` for a bad file.
 dem::MeasuredData read_measured(const std::string& path, int* particles_out = nullptr);
+
+// For calibrate and diagnose: reads both, printing the error line and returning false for a
+// bad one; particles gets setup.particles.
+bool read_measured_and_library(const std::string& measured_path, const std::string& library_path,
+                               dem::MeasuredData& d, int& particles, clumplib::Library& lib);
 
 // The file for measured data made by the virtual lab at `particles` clumps per test.
 nlohmann::json measured_json(const dem::MeasuredData& d, int particles);
