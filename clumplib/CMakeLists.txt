@@ -13,6 +13,7 @@ add_library(clumplib STATIC
   src/export_lammps.cpp
   src/export_yade.cpp
   src/export_pfc3d.cpp
-  src/export_vtk.cpp)
+  src/export_vtk.cpp
+  src/povray_scene.cpp)
 target_include_directories(clumplib PUBLIC include PRIVATE src)
 target_link_libraries(clumplib PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

@@ -40,7 +40,8 @@ rockclump_test(test_clumplib
   clumplib/test_library_io.cpp
   clumplib/test_centred_body.cpp
   clumplib/test_point_masses.cpp
-  clumplib/test_export_library.cpp)
+  clumplib/test_export_library.cpp
+  clumplib/test_povray_scene.cpp)
 rockclump_test(test_tools
   tools/test_inspect_cli.cpp
   tools/test_fit_cli.cpp
