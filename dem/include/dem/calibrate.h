@@ -119,6 +119,15 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
                                   const CalibrationOptions& o, const std::vector<LabRun>& previous,
                                   const Surrogate* known = nullptr);
 
+// The study's calibration order (sec. 4): each free microproperty against the response it mostly
+// sets (particle density: bulk density; friction: angle of repose; wall friction: the tilt test;
+// kn or E: bulk stiffness; rolling friction: the roll-off angle when measured). Inputs: the free
+// microproperties, in the order wanted; measured data. Output: (microproperty, response key)
+// pairs; rolling friction is left out unless the roll-off angle is measured (the procedures
+// reject measured data that lacks any other of these responses).
+std::vector<std::pair<std::string, std::string>> calibration_order(
+    const std::vector<std::string>& free, const MeasuredData& measured);
+
 // The study's initial microproperties from measured data (Table 2, first column): friction
 // tan(angle of repose), wall friction and particle density as measured, kn 1.72 MN/m and
 // damping 0.05 (restitution 0.85).

@@ -34,6 +34,13 @@ struct Extension {
 // overlap_mass, hertz_mindlin, rolling_resistance, wall_friction.
 const std::vector<Extension>& extension_registry();
 
+// The registry entry of that name, or null.
+const Extension* find_extension(const std::string& name);
+
+// Inputs: an extension, the baseline's free microproperties. Output: the extended model's free
+// microproperties: the baseline's without those it fixes, then those it adds.
+std::vector<std::string> extended_free(const Extension& e, const std::vector<std::string>& free);
+
 struct ModelFit {
   std::string name;  // "baseline" or an extension
   Microproperties micro;
@@ -82,6 +89,7 @@ struct DiagnoseOptions {
   LabOptions lab;
   int noise_seeds = 3;  // the study's start is run with this many seeds for the noise
   double decisive = 10;
+  int max_rounds = 3;  // verified optima per model's calibration (CalibrationOptions)
   std::vector<std::string> candidates;  // empty: the whole registry
 };
 

@@ -71,6 +71,21 @@ double residual_sigma(const Response& r, const SeedNoise& noise, double share) {
   return std::sqrt(r.uncertainty * r.uncertainty + std::max(0.0, share) * n * n);
 }
 
+std::vector<std::pair<std::string, std::string>> calibration_order(
+    const std::vector<std::string>& free, const MeasuredData& d) {
+  std::vector<std::pair<std::string, std::string>> order;
+  auto add = [&](const std::string& n, const char* key) { order.push_back({n, key}); };
+  for (const auto& n : free) {
+    if (n == "particle_density_kg_m3") add(n, "fill.bulk_density_kg_m3");
+    if (n == "friction") add(n, "repose.angle_deg");
+    if (n == "wall_friction") add(n, "wall-friction.friction_coefficient");
+    if (n == "kn_N_m" || n == "youngs_modulus_Pa")
+      add(n, "compression.bulk_stiffness_full_size_N_m");
+    if (n == "rolling_friction" && d.find("roll-off.angle_deg")) add(n, "roll-off.angle_deg");
+  }
+  return order;
+}
+
 Microproperties initial_microproperties(const MeasuredData& d) {
   Microproperties m;
   if (const Response* r = d.find("material.particle_density_kg_m3"))

@@ -150,6 +150,21 @@ const std::vector<Extension>& extension_registry() {
   return table;
 }
 
+const Extension* find_extension(const std::string& name) {
+  for (const Extension& e : extension_registry())
+    if (name == e.name) return &e;
+  return nullptr;
+}
+
+std::vector<std::string> extended_free(const Extension& e, const std::vector<std::string>& free) {
+  std::vector<std::string> names;
+  for (const auto& n : free)
+    if (!contains(e.removes, n)) names.push_back(n);
+  for (const auto& n : e.adds)
+    if (!contains(names, n)) names.push_back(n);
+  return names;
+}
+
 std::vector<std::string> baseline_fit_keys() {
   return {"fill.bulk_density_kg_m3", "repose.angle_deg", "compression.bulk_stiffness_full_size_N_m",
           kWallTest};
@@ -191,6 +206,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
   out.initial = repeat;
   CalibrationOptions co;
   co.lab = o.lab;
+  co.max_rounds = o.max_rounds;
   co.noise = out.noise;
   say("calibrating the baseline");
   const CalibrationResult base =
@@ -240,11 +256,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     if (!o.candidates.empty() && !contains(o.candidates, e.name)) continue;
     Microproperties m = base.final;
     e.apply(m, d);
-    std::vector<std::string> names;
-    for (const auto& n : base_free)
-      if (!contains(e.removes, n)) names.push_back(n);
-    for (const auto& n : e.adds)
-      if (!contains(names, n)) names.push_back(n);
+    const std::vector<std::string> names = extended_free(e, base_free);
     std::vector<std::string> fit_keys;
     for (const auto& k : base_fit)
       if (!contains(e.fit_drop, k)) fit_keys.push_back(k);

@@ -1,0 +1,37 @@
+// Calibration and diagnosis as `calibrate`, `diagnose` and `run` call them: which procedure
+// runs in which order, the tables as JSON and as text. Orchestration only: the numbers are dem's.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "clumplib/Library.h"
+#include "dem/calibrate.h"
+#include "dem/diagnose.h"
+
+namespace rockclump_cli {
+
+struct CalibrationOutcome {
+  nlohmann::json tables;                                   // {"stepwise": ..., "joint": ...} as run
+  dem::CalibrationResult stepwise;                         // empty unless run
+  dem::CalibrationResult final;                            // the last procedure run
+  std::vector<std::pair<std::string, std::string>> order;  // (microproperty, response)
+};
+
+// Inputs: library, measured data, method (stepwise, joint or both: joint from the stepwise
+// result), an extension applied to the study's start (null: none), options. Output: the tables
+// and results. The free microproperties are the study's (particle density, friction, wall
+// friction, kn), changed by the extension, each calibrated against its response in the study's
+// order (dem::calibration_order). Throws dem::DemError as the procedures do.
+CalibrationOutcome calibrate_measured(const clumplib::Library& lib, const dem::MeasuredData& d,
+                                      const std::string& method, const dem::Extension* extension,
+                                      const dem::CalibrationOptions& o);
+
+// The study's Tables 2 and 3 for one calibration: as JSON and printed.
+nlohmann::json tables_json(const dem::CalibrationResult& c);
+void print_tables(const dem::CalibrationResult& c);
+
+// The diagnosis as JSON (docs/calibration.md) and printed.
+nlohmann::json diagnosis_json(const dem::Diagnosis& d);
+void print_diagnosis(const dem::Diagnosis& d);
+
+}  // namespace rockclump_cli
