@@ -17,7 +17,10 @@ add_executable(rockclump
   src/measured_io.cpp
   src/cmd_measure.cpp
   src/cmd_calibrate.cpp
-  src/cmd_diagnose.cpp)
+  src/cmd_diagnose.cpp
+  src/pictures.cpp
+  src/calibration_jobs.cpp)
 target_include_directories(rockclump PRIVATE src)
 target_link_libraries(rockclump PRIVATE meshio shapefit clumplib dem TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11)
-target_compile_definitions(rockclump PRIVATE ROCKCLUMP_DEFAULT_SCANS="${PROJECT_SOURCE_DIR}/scans/default")
+target_compile_definitions(rockclump PRIVATE ROCKCLUMP_DEFAULT_SCANS="${PROJECT_SOURCE_DIR}/scans/default"
+  ROCKCLUMP_DEFAULT_MEASURED="${PROJECT_SOURCE_DIR}/scans/study/measured.json")

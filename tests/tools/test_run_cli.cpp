@@ -1,13 +1,31 @@
-// rockclump run on a handful of scans: the report is written, its numbers are those of the JSON
-// outputs, its plot is an inline PNG, a bad scan is reported and the rest go on, and a second run
-// skips the stages that are up to date; the exports for every engine are written.
+// rockclump run --quick on a handful of scans (one of them broken), end to end: the report opens
+// in headless Chromium, every image in it loads, every number it shows from a JSON output equals
+// that output, the bad scan is reported and the rest go on, a second run skips every stage, and
+// the exports for every engine are written. One test, because the run takes minutes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "support/run.h"
 
-TEST(RunCli, ReportShowsTheJsonNumbersAndAnInlinePlotAndRerunsSkipFreshStages) {
+namespace {
+
+const char* kChromium = "/usr/bin/chromium";
+
+// Headless Chromium as the machine allows it (no sandbox as root, no network).
+std::string chromium(const std::string& profile, const std::string& args) {
+  return std::string(kChromium) +
+         " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+         "--disable-background-networking --disable-component-update --disable-sync "
+         "--user-data-dir='" +
+         profile + "' " + args;
+}
+
+}  // namespace
+
+TEST(RunCli, QuickRunReportOpensInChromiumWithEveryImageAndTheNumbersOfItsJsonOutputs) {
   testshapes::TempDir d;
   const std::filesystem::path scans = d.path() / "scans";
   std::filesystem::create_directories(scans);
@@ -18,37 +36,106 @@ TEST(RunCli, ReportShowsTheJsonNumbersAndAnInlinePlotAndRerunsSkipFreshStages) {
   std::filesystem::copy_file(std::string(ROCKCLUMP_SOURCE_DIR) + "/tests/corpus/bad/open_mesh.stl",
                              scans / "open_mesh.stl");
   const std::string out = d.file("out");
-  const auto r = testshapes::run_rockclump("run '" + scans.string() + "' -o '" + out + "'");
-  EXPECT_EQ(r.exit_code, 1) << r.err;  // one bad scan
+  const auto r =
+      testshapes::run_rockclump("run '" + scans.string() + "' -o '" + out + "' --quick -j 2");
+  EXPECT_EQ(r.exit_code, 1) << r.err;  // one bad scan, everything else done
   EXPECT_NE(r.err.find("open_mesh.stl: mesh is not closed"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("0 stage failures"), std::string::npos) << r.out << r.err;
   const std::string html = testshapes::slurp(out + "/report.html");
-  ASSERT_FALSE(html.empty());
-  const auto t1 = nlohmann::json::parse(testshapes::slurp(out + "/table1.json"));
-  for (auto it = t1.begin(); it != t1.end(); ++it) {
-    const std::string row = "<tr><td>" + it.key() + "</td><td>" +
-                            it.value()["percent"].get<std::string>() + "</td><td>" +
-                            it.value()["rmin_mm"].get<std::string>() + "</td><td>" +
-                            it.value()["rmax_mm"].get<std::string>() + "</td><td>" +
-                            it.value()["rave_mm"].get<std::string>() + "</td>";
-    EXPECT_NE(html.find(row), std::string::npos) << row;
+  ASSERT_FALSE(html.empty()) << r.err;
+  EXPECT_NE(html.find("open_mesh.stl"), std::string::npos) << "the bad scan is listed";
+
+  // The page in Chromium: a screenshot, and the DOM after the load event.
+  ASSERT_TRUE(std::filesystem::exists(kChromium)) << "the chromium package is needed";
+  const std::string url = "file://" + out + "/report.html";
+  const std::string shot = out + "/screenshot.png";
+  ASSERT_EQ(std::system((chromium(d.file("profile1"), "--window-size=1280,6000 --screenshot='" +
+                                                          shot + "' '" + url + "' >'" +
+                                                          d.file("shot.log") + "' 2>&1"))
+                            .c_str()),
+            0)
+      << testshapes::slurp(d.file("shot.log"));
+  const std::string png = testshapes::slurp(shot);
+  ASSERT_GT(png.size(), 20000u) << "a blank screenshot is a few kB";
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  const std::string dom_file = d.file("dom.html");
+  ASSERT_EQ(std::system((chromium(d.file("profile2"), "--virtual-time-budget=10000 --dump-dom '" +
+                                                          url + "' >'" + dom_file + "' 2>'" +
+                                                          d.file("dom.log") + "'"))
+                            .c_str()),
+            0)
+      << testshapes::slurp(d.file("dom.log"));
+  const std::string dom = testshapes::slurp(dom_file);
+  // Every image decoded (the page's own load handler counts naturalWidth > 0).
+  size_t images = 0;
+  for (size_t at = html.find("<img "); at != std::string::npos; at = html.find("<img ", at + 1))
+    ++images;
+  EXPECT_GE(images, 10u) << "plots (volume error, sweeps, compression, hopper), four clump "
+                            "pictures and two snapshots";
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-images-loaded=\"(\\d+)\"")))
+      << dom.substr(0, 2000);
+  EXPECT_EQ(std::stoul(m[1]), images);
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-images-broken=\"(\\d+)\"")));
+  EXPECT_EQ(m[1], "0");
+
+  // Every tagged number equals its JSON output to the 4 digits shown.
+  const std::regex tagged("data-json=\"([a-z0-9_]+\\.json)#([^\"]*)\"[^>]*>([^<]*)<");
+  std::map<std::string, nlohmann::json> files;
+  std::map<std::string, int> per_file;
+  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), tagged); it != std::sregex_iterator();
+       ++it) {
+    const std::string file = (*it)[1], pointer = (*it)[2], text = (*it)[3];
+    if (!files.count(file))
+      files[file] = nlohmann::json::parse(testshapes::slurp(out + "/" + file));
+    const nlohmann::json::json_pointer p(pointer);
+    ASSERT_TRUE(files[file].contains(p)) << file << "#" << pointer;
+    const double want = files[file].at(p).get<double>(), shown = std::stod(text);
+    EXPECT_NEAR(shown, want, 6e-4 * std::abs(want) + 1e-12) << file << "#" << pointer;
+    ++per_file[file];
   }
+  for (const char* f : {"calibration.json", "experiments.json", "diagnosis.json", "pictures.json"})
+    EXPECT_GT(per_file[f], 0) << "no number from " << f << " in the page";
+  EXPECT_GE(per_file["calibration.json"], 30) << "Tables 2 and 3 of both procedures";
+  // The diagnosis's named cause is the JSON's.
+  const auto dg = nlohmann::json::parse(testshapes::slurp(out + "/diagnosis.json"));
+  EXPECT_NE(dom.find("<b id=\"cause\">" + dg["cause"].get<std::string>() + "</b>"),
+            std::string::npos);
+  // Table 1 and the volume-error table show their JSON's strings exactly.
+  const auto t1 = nlohmann::json::parse(testshapes::slurp(out + "/table1.json"));
+  for (auto it = t1.begin(); it != t1.end(); ++it)
+    EXPECT_NE(
+        html.find("<tr><td>" + it.key() + "</td><td>" + it.value()["percent"].get<std::string>() +
+                  "</td><td>" + it.value()["rmin_mm"].get<std::string>() + "</td><td>" +
+                  it.value()["rmax_mm"].get<std::string>() + "</td><td>" +
+                  it.value()["rave_mm"].get<std::string>() + "</td>"),
+        std::string::npos)
+        << it.key();
   const auto ve = nlohmann::json::parse(testshapes::slurp(out + "/volume_error.json"));
   for (auto c = ve.begin(); c != ve.end(); ++c)
     for (auto n = c.value().begin(); n != c.value().end(); ++n)
       EXPECT_NE(html.find("<tr><td>" + c.key() + "</td><td>" + n.key() + "</td><td>" +
                           n.value()["volume_error_pct"].get<std::string>() + "</td>"),
                 std::string::npos);
-  // An inline PNG: base64 of the PNG signature starts with iVBORw0KGgo.
-  EXPECT_NE(html.find("src='data:image/png;base64,iVBORw0KGgo"), std::string::npos);
-  EXPECT_NE(html.find("open_mesh.stl"), std::string::npos) << "the bad scan is listed";
-  const auto again = testshapes::run_rockclump("run '" + scans.string() + "' -o '" + out + "'");
-  EXPECT_NE(again.err.find("[2/4] library  up to date"), std::string::npos) << again.err;
-  EXPECT_NE(again.err.find("[3/4] exports  up to date"), std::string::npos) << again.err;
-  EXPECT_NE(again.err.find("[4/4] report   up to date"), std::string::npos) << again.err;
-  // The exports: one folder per engine at N = 10, VTK at every N, each with its templates.
+  // Every table and curve also as CSV; the exports for every engine.
+  for (const char* f :
+       {"table1.csv", "volume_error.csv", "table2_joint.csv", "table3_joint.csv",
+        "table2_stepwise.csv", "sweeps.csv", "experiments.csv", "compression_curve.csv",
+        "hopper_mass_time.csv", "diagnosis.csv", "properties.json"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   for (const char* f : {"liggghts_n10/templates.liggghts", "lammps_n10/clumps.lammps",
                         "yade_n10/clumps.py", "pfc3d_n10/clumps.p3dat", "vtk_n10/library.vtm",
                         "vtk_n35/rock_01_equant_mesh.vtp", "vtk_n75/gallery.vtp"})
     EXPECT_TRUE(std::filesystem::exists(out + "/exports/" + f)) << f;
-  EXPECT_NE(html.find("exports/"), std::string::npos);
+
+  // A second run finds every stage up to date.
+  const auto again =
+      testshapes::run_rockclump("run '" + scans.string() + "' -o '" + out + "' --quick -j 2");
+  for (const char* s : {"inspect", "library", "exports", "pictures", "calibrate", "experiments",
+                        "diagnose", "report"})
+    EXPECT_NE(again.err.find(std::string(s) + std::string(12 - std::string(s).size(), ' ') +
+                             "up to date"),
+              std::string::npos)
+        << s << "\n"
+        << again.err;
 }

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "dem/dem_error.h"
 #include "dem/experiment.h"
+#include "experiment_jobs.h"
 #include "json_params.h"
 #include "library_builder.h"
 
@@ -25,17 +26,6 @@ bool load_properties(const std::string& file, dem::Properties& out) {
     print_located_error(e.what(), e.hint());
     return false;
   }
-}
-
-nlohmann::json result_json(const dem::ExperimentResult& r) {
-  nlohmann::json j;
-  j["experiment"] = r.experiment;
-  for (const auto& [k, v] : r.scalars) j[k] = v;
-  j["clumps"] = r.clumps;
-  j["simulated_seconds"] = r.simulated_s;
-  j["wall_seconds"] = r.wall_s;
-  j["sphere_steps"] = r.sphere_steps;
-  return j;
 }
 
 Runner add_experiment(CLI::App& app) {

@@ -1,12 +1,19 @@
-// rockclump run [SCANS_DIR] [-o OUT] [--unit U] [--quick] [-j J]: scans to a report.
-// Stages (each skipped when its output is up to date with its inputs):
-//   1 inspect  OUT/inspect.json        every scan checked and measured; bad scans reported
-//   2 library  OUT/library.json        10, 35 and 75-sphere clumps of every good scan
-//   3 exports  OUT/exports/<engine>_n<N>/ LIGGGHTS, LAMMPS, Yade, PFC3D (N = 10), VTK (every N)
-//   4 report   OUT/report.html (+ csv, png)
-// Later stages of the product (experiments, calibration, diagnosis) are listed in the report as
-// not yet built.
+// rockclump run [SCANS_DIR] [--measured M] [-o OUT] [--unit U] [--quick] [-j J]: scans to a
+// report. Stages (each skipped when its outputs are up to date with its inputs, so an
+// interrupted run resumes at the stage it was in):
+//   1 inspect      OUT/inspect.json         every scan checked and measured; bad scans reported
+//   2 library      OUT/library.json         10, 35 and 75-sphere clumps of every good scan
+//   3 exports      OUT/exports/<engine>_n<N>/ LIGGGHTS, LAMMPS, Yade, PFC3D (N = 10), VTK (all N)
+//   4 pictures     OUT/pictures/*.png       POV-Ray: scans beside their clumps
+//   5 calibrate    OUT/calibration.json, properties.json: the study's stepwise procedure, then
+//                  the joint fit (Tables 2 and 3, the sweeps of Fig. 6)
+//   6 experiments  OUT/experiments.json, OUT/experiments/<test>/: the lab tests with the
+//                  calibrated properties (the hopper as the study's validation)
+//   7 diagnose     OUT/diagnosis.json       what the baseline gets wrong, the cause, the gain
+//   8 report       OUT/report.html (+ csv, png)
+// Orchestration only: every number comes from meshio, shapefit, clumplib and dem.
 #include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include <chrono>
 #include <cstdio>
@@ -18,16 +25,22 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "calibration_jobs.h"
 #include "cli_common.h"
 #include "clumplib/atomic_write.h"
 #include "clumplib/library_io.h"
 #include "commands.h"
+#include "dem/dem_error.h"
+#include "dem/experiment.h"
+#include "experiment_jobs.h"
 #include "json_params.h"
 #include "library_builder.h"
+#include "measured_io.h"
 #include "meshio/check_mesh.h"
 #include "meshio/load_mesh.h"
 #include "meshio/mass_properties.h"
 #include "meshio/mesh_error.h"
+#include "pictures.h"
 #include "report.h"
 #include "shapefit/shape_descriptors.h"
 
@@ -64,32 +77,106 @@ uint64_t fnv(const std::string& s, uint64_t h = 1469598103934665603ull) {
   return h;
 }
 
+std::string fingerprint(const fs::path& p) {
+  return fs::exists(p) ? hex(file_fingerprint(p.string())) : "-";
+}
+
+// The sizes of the lab work. The study's full-size tests hold thousands of clumps and take
+// hours each on two cores; the main job runs them reduced (docs/experiments.md: the containers
+// are scaled to hold about this many clumps), `rockclump experiment` without --particles at
+// full size.
+struct Sizes {
+  int lab_particles;         // calibration and diagnosis runs
+  int rounds;                // stepwise passes and joint verifications
+  int experiment_particles;  // the validation experiments
+  int noise_seeds;           // the diagnosis's noise estimate
+};
+constexpr Sizes kFull{40, 3, 120, 3}, kQuick{20, 1, 30, 2};
+
+std::string sizes_key(const Sizes& s) {
+  return " sizes " + std::to_string(s.lab_particles) + "," + std::to_string(s.rounds) + "," +
+         std::to_string(s.experiment_particles) + "," + std::to_string(s.noise_seeds);
+}
+
+nlohmann::json pictures_json(const std::vector<ClumpPicture>& ps, const fs::path& out) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& p : ps) {
+    nlohmann::json e = {{"template", p.template_name},
+                        {"shape_class", p.shape_class},
+                        {"spheres", p.spheres},
+                        {"missing_plus_excess_pct", p.missing_plus_excess_pct}};
+    if (!p.png.empty()) e["png"] = fs::relative(p.png, out).string();
+    if (!p.error.empty()) e["error"] = p.error;
+    j.push_back(e);
+  }
+  return j;
+}
+
+// The Fig. 6 form: each stepwise sweep of a microproperty (runs whose other microproperties
+// are equal) with the response it was calibrated against.
+nlohmann::json sweeps_json(const CalibrationOutcome& c) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& [param, key] : c.order) {
+    std::map<std::string, nlohmann::json> groups;
+    for (const auto& run : c.stepwise.runs) {
+      std::string others;
+      for (const auto& [p, k] : c.order)
+        if (p != param) others += p + "=" + std::to_string(run.micro.get(p)) + ";";
+      const auto v = run.lab.value.find(key);
+      if (v == run.lab.value.end()) continue;
+      groups[others].push_back({run.micro.get(param), v->second});
+    }
+    nlohmann::json sweeps = nlohmann::json::array();
+    for (auto& [others, pts] : groups)
+      if (pts.size() >= 2) sweeps.push_back(pts);
+    j.push_back({{"parameter", param}, {"response", key}, {"sweeps", sweeps}});
+  }
+  return j;
+}
+
+nlohmann::json load_json_or_null(const fs::path& p) {
+  try {
+    return nlohmann::json::parse(std::ifstream(p));
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
 }  // namespace
 
 Runner add_run(CLI::App& app) {
   struct Args {
-    std::string scans = ROCKCLUMP_DEFAULT_SCANS, out = "rockclump-out", unit = "mm";
+    std::string scans = ROCKCLUMP_DEFAULT_SCANS, measured = ROCKCLUMP_DEFAULT_MEASURED,
+                out = "rockclump-out", unit = "mm";
     bool quick = false;
     int jobs = 0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("run", "The main job: scans to clump library and report");
   sub->add_option("scans", a->scans, "folder of scans (default: the embedded default rocks)");
+  sub->add_option("--measured", a->measured,
+                  "measured bulk data to calibrate against (default: the study's, "
+                  "scans/study/measured.json)");
   sub->add_option("-o,--out", a->out, "output folder (default rockclump-out)");
   sub->add_option("--unit", a->unit, "unit of the scans: mm, cm or m (default mm)");
-  sub->add_flag("--quick", a->quick, "reduced sizes for a quick look");
+  sub->add_flag("--quick", a->quick, "reduced particle counts for a quick look (minutes)");
   sub->add_option("-j,--jobs", a->jobs, "parallel jobs (default: all cores)");
   return [a]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
-    std::unique_ptr<tbb::global_control> limit;
-    if (a->jobs > 0)
-      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    a->jobs);
+    const int jobs = a->jobs > 0 ? a->jobs : static_cast<int>(tbb::info::default_concurrency());
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, jobs);
     meshio::Unit unit;
     try {
       unit = meshio::parse_unit(a->unit);
     } catch (const meshio::MeshError& e) {
       return print_error("--unit", e.what(), e.hint()), kExitBadInput;
+    }
+    dem::MeasuredData measured;
+    try {
+      measured = read_measured(a->measured);
+    } catch (const dem::DemError& e) {
+      std::cerr << "error: " << e.what() << " (" << e.hint() << ")\n";
+      return kExitBadInput;
     }
     const std::vector<std::string> files = expand_scan_paths({a->scans});
     if (files.empty())
@@ -103,14 +190,17 @@ Runner add_run(CLI::App& app) {
                          "check permissions"),
              kExitBadInput;
     const Stamps stamps{out / ".stamps"};
+    const Sizes sizes = a->quick ? kQuick : kFull;
     std::string inputs = a->unit;
     for (const auto& f : files) inputs += "\n" + f + " " + hex(file_fingerprint(f));
     const std::vector<int> Ns = {10, 35, 75};
-    const int stages = 4;
-    auto stage_line = [&](int k, const char* name, const char* what) {
-      std::fprintf(stderr, "[%d/%d] %-8s %s\n", k, stages, name, what);
+    const int stages = 8;
+    auto stage_line = [&](int k, const char* name, const std::string& what) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "[%d/%d] %-11s %s  (%.0f s)\n", k, stages, name, what.c_str(), s);
     };
-    int bad_scans = 0;
+    auto sub_progress = [](const std::string& s) { std::fprintf(stderr, "      %s\n", s.c_str()); };
+    int bad_scans = 0, failures = 0;
 
     // 1. inspect
     const fs::path inspect_json = out / "inspect.json";
@@ -163,36 +253,173 @@ Runner add_run(CLI::App& app) {
       clumplib::write_library(lib_json.string(), L);
       stamps.mark("library", k2);
     }
+    const clumplib::Library lib = clumplib::read_library(lib_json.string());
+    const std::string lib_key = k2 + fingerprint(lib_json);
 
     // 3. exports
     const fs::path exports = out / "exports";
-    const std::string k3 = hex(fnv(k2 + hex(file_fingerprint(lib_json.string())) + " exports 1"));
-    int failed_exports = 0;
+    const std::string k3 = hex(fnv(lib_key + " exports 1"));
     if (stamps.fresh("exports", k3, {exports})) {
       stage_line(3, "exports", "up to date");
     } else {
       stage_line(3, "exports", "LIGGGHTS, LAMMPS, Yade, PFC3D and VTK files");
-      failed_exports = static_cast<int>(
-          write_exports(clumplib::read_library(lib_json.string()), exports.string()).size());
-      if (!failed_exports) stamps.mark("exports", k3);
+      const int failed = static_cast<int>(write_exports(lib, exports.string()).size());
+      failures += failed;
+      if (!failed) stamps.mark("exports", k3);
     }
 
-    // 4. report
-    const fs::path report = out / "report.html";
-    const std::string k4 = hex(fnv(k3 + hex(file_fingerprint(lib_json.string())) +
-                                   hex(file_fingerprint(inspect_json.string()))));
-    if (stamps.fresh("report", k4, {report})) {
-      stage_line(4, "report", "up to date");
+    // 4. pictures
+    const fs::path pictures_json_path = out / "pictures.json";
+    const std::string k4 = hex(fnv(lib_key + " pictures 1"));
+    if (stamps.fresh("pictures", k4, {pictures_json_path})) {
+      stage_line(4, "pictures", "up to date");
     } else {
-      stage_line(4, "report", "writing tables, plots and the report");
-      write_report(out, clumplib::read_library(lib_json.string()),
-                   nlohmann::json::parse(std::ifstream(inspect_json)));
-      stamps.mark("report", k4);
+      stage_line(4, "pictures", "rendering scans beside their clumps (POV-Ray)");
+      const auto ps = render_clump_pictures(lib, out / "pictures");
+      bool ok = true;
+      for (const auto& p : ps)
+        if (!p.error.empty()) std::cerr << "error: " << p.error << "\n", ok = false;
+      clumplib::atomic_write(pictures_json_path.string(), pictures_json(ps, out).dump(1) + "\n");
+      if (ok)
+        stamps.mark("pictures", k4);
+      else
+        ++failures;
+    }
+
+    // 5. calibrate
+    const fs::path cal_json = out / "calibration.json", props_json = out / "properties.json";
+    const std::string lab_key = lib_key + fingerprint(a->measured) + sizes_key(sizes);
+    const std::string k5 = hex(fnv(lab_key + " calibrate 1"));
+    dem::CalibrationOptions co;
+    co.lab.particles = sizes.lab_particles;
+    co.lab.jobs = std::max(1, jobs);
+    co.lab.progress = sub_progress;
+    co.max_rounds = sizes.rounds;
+    bool calibrated = stamps.fresh("calibrate", k5, {cal_json, props_json});
+    if (calibrated) {
+      stage_line(5, "calibrate", "up to date");
+    } else {
+      stage_line(5, "calibrate",
+                 "the study's one-at-a-time sweeps, then the joint fit (" +
+                     std::to_string(sizes.lab_particles) + " clumps per test)");
+      try {
+        const CalibrationOutcome c = calibrate_measured(lib, measured, "both", nullptr, co);
+        nlohmann::json j = {{"measured", a->measured},
+                            {"particles", sizes.lab_particles},
+                            {"tables", c.tables},
+                            {"sweeps", sweeps_json(c)}};
+        clumplib::atomic_write(props_json.string(), properties_json(c.final.final).dump(1) + "\n");
+        clumplib::atomic_write(cal_json.string(), j.dump(1) + "\n");
+        stamps.mark("calibrate", k5);
+        calibrated = true;
+      } catch (const dem::DemError& e) {
+        print_error(a->measured, e.what(), e.hint());
+        ++failures;
+      }
+    }
+
+    // 6. experiments, with the calibrated properties
+    const fs::path exp_json = out / "experiments.json";
+    const std::string k6 = hex(fnv(lab_key + fingerprint(props_json) + " experiments 1"));
+    if (!calibrated) {
+      stage_line(6, "experiments", "skipped: no calibrated properties");
+    } else if (stamps.fresh("experiments", k6, {exp_json})) {
+      stage_line(6, "experiments", "up to date");
+    } else {
+      stage_line(6, "experiments",
+                 "fill, repose, compression, wall friction and hopper with the calibrated "
+                 "properties (" +
+                     std::to_string(sizes.experiment_particles) + " clumps per test)");
+      const dem::Properties props = dem::to_properties(read_microproperties(props_json.string()));
+      std::vector<ExperimentJob> ej;
+      for (const char* n : {"fill", "repose", "compression", "wall-friction", "hopper"})
+        ej.push_back({n, props, n, (out / "experiments" / n).string(), {}, {}});
+      run_experiment_jobs(ej, lib, sizes.experiment_particles, 1, jobs);
+      nlohmann::json j = {{"particles", sizes.experiment_particles},
+                          {"properties", nlohmann::json::parse(std::ifstream(props_json))}};
+      bool ok = true;
+      for (const auto& job : ej) {
+        if (!job.error.empty()) {
+          std::cerr << "error: " << job.experiment << ": " << job.error << "\n";
+          j["errors"][job.experiment] = job.error;
+          ok = false;
+          continue;
+        }
+        j["results"][job.experiment] = result_json(job.result);
+        for (const auto& c : job.result.curves)
+          j["curves"][job.experiment + "." + c.name] = {{"columns", c.columns}, {"rows", c.rows}};
+      }
+      // The final state of the pile and of the hopper, as pictures.
+      // The pile, and the hopper after the smallest opening (where material stays behind).
+      for (const auto& [n, file] :
+           {std::pair<std::string, std::string>{"repose", "repose_seed1.vtk"},
+            {"hopper", "hopper_15cm_seed1.vtk"}}) {
+        const std::string e = render_snapshot_picture(out / "experiments" / n / file,
+                                                      out / "pictures", n + "_snapshot");
+        if (e.empty())
+          j["pictures"][n] = "pictures/" + n + "_snapshot.png";
+        else
+          std::cerr << "error: " << e << "\n", ok = false;
+      }
+      clumplib::atomic_write(exp_json.string(), j.dump(1) + "\n");
+      if (ok)
+        stamps.mark("experiments", k6);
+      else
+        ++failures;
+    }
+
+    // 7. diagnose
+    const fs::path diag_json = out / "diagnosis.json";
+    const std::string k7 = hex(fnv(lab_key + " diagnose 2"));
+    if (stamps.fresh("diagnose", k7, {diag_json})) {
+      stage_line(7, "diagnose", "up to date");
+    } else {
+      stage_line(7, "diagnose",
+                 "the baseline calibrated, then every candidate extension (" +
+                     std::to_string(sizes.lab_particles) + " clumps per test)");
+      dem::DiagnoseOptions o;
+      o.lab = co.lab;
+      o.noise_seeds = sizes.noise_seeds;
+      o.max_rounds = sizes.rounds;
+      try {
+        nlohmann::json j = diagnosis_json(dem::diagnose(lib, measured, o));
+        j["particles"] = sizes.lab_particles;
+        clumplib::atomic_write(diag_json.string(), j.dump(1) + "\n");
+        stamps.mark("diagnose", k7);
+      } catch (const dem::DemError& e) {
+        print_error(a->measured, e.what(), e.hint());
+        ++failures;
+      }
+    }
+
+    // 8. report
+    const fs::path run_json = out / "run.json";
+    const nlohmann::json settings = {{"scans", a->scans},
+                                     {"measured", a->measured},
+                                     {"quick", a->quick},
+                                     {"lab_particles", sizes.lab_particles},
+                                     {"calibration_rounds", sizes.rounds},
+                                     {"experiment_particles", sizes.experiment_particles},
+                                     {"noise_seeds", sizes.noise_seeds}};
+    if (load_json_or_null(run_json) != settings)
+      clumplib::atomic_write(run_json.string(), settings.dump(1) + "\n");
+    const fs::path report = out / "report.html";
+    std::string k8 = k1 + k2 + k3 + k4 + k5 + k6 + k7;
+    for (const auto& p :
+         {lib_json, inspect_json, pictures_json_path, cal_json, exp_json, diag_json, run_json})
+      k8 += fingerprint(p);
+    k8 = hex(fnv(k8 + " report 2"));
+    if (stamps.fresh("report", k8, {report})) {
+      stage_line(8, "report", "up to date");
+    } else {
+      stage_line(8, "report", "writing tables, plots and the report");
+      write_report(out, lib, measured);
+      stamps.mark("report", k8);
     }
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%s written in %.0f s (%zu scans, %d could not be used)\n", report.string().c_str(),
-                sec, files.size(), bad_scans);
-    return bad_scans || failed_exports ? kExitPartial : kExitOk;
+    std::printf("%s written in %.0f s (%zu scans, %d could not be used; %d stage failures)\n",
+                report.string().c_str(), sec, files.size(), bad_scans, failures);
+    return bad_scans || failures ? kExitPartial : kExitOk;
   };
 }
 

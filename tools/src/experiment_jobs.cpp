@@ -11,6 +11,17 @@
 
 namespace rockclump_cli {
 
+nlohmann::json result_json(const dem::ExperimentResult& r) {
+  nlohmann::json j;
+  j["experiment"] = r.experiment;
+  for (const auto& [k, v] : r.scalars) j[k] = v;
+  j["clumps"] = r.clumps;
+  j["simulated_seconds"] = r.simulated_s;
+  j["wall_seconds"] = r.wall_s;
+  j["sphere_steps"] = r.sphere_steps;
+  return j;
+}
+
 void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Library& lib,
                          int particles, int seeds, int parallel) {
   std::unique_ptr<tbb::global_control> limit;
@@ -23,6 +34,7 @@ void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Libra
     dem::ExperimentOptions o;
     o.particles = particles;
     o.seeds = seeds;
+    o.out_dir = jobs[i].out_dir;
     try {
       jobs[i].result = dem::run_experiment(jobs[i].experiment, lib, jobs[i].props, o);
     } catch (const dem::DemError& e) {

@@ -1,6 +1,7 @@
 // Many experiment runs at once (rockclump sweep and study): orchestration only, the physics is
 // dem's.
 #pragma once
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,8 @@ namespace rockclump_cli {
 struct ExperimentJob {
   std::string experiment;  // fill, repose, ...
   dem::Properties props;
-  std::string label;  // for the progress line
+  std::string label;    // for the progress line
+  std::string out_dir;  // curves and VTK snapshots (empty: none written)
   dem::ExperimentResult result;
   std::string error;  // empty when it ran
 };
@@ -20,6 +22,9 @@ struct ExperimentJob {
 // Runs every job in parallel (at most `parallel` at once; 0: all cores), each with the given
 // reduced size and seeds, printing "[k/n] label" as each ends. A job that fails keeps its
 // error; the others go on.
+// One experiment's result as JSON: its scalars by name, clumps, simulated and wall seconds.
+nlohmann::json result_json(const dem::ExperimentResult& r);
+
 void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Library& lib,
                          int particles, int seeds, int parallel);
 

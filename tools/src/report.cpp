@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "clumplib/atomic_write.h"
+#include "dem/measured.h"
 
 namespace rockclump_cli {
 namespace {
@@ -64,10 +66,344 @@ const std::map<std::string, std::array<double, 4>> kStudyTable1 = {
     {"flat", {24, 9.8, 19.3, 16.3}},
     {"intermediate", {40, 10.4, 21.3, 16.1}}};
 
+// Every number the page shows from a JSON output carries data-json="FILE#/pointer", so a test
+// (tests/tools/test_report_browser.cpp) can check it against that file.
+std::string g4(double v) { return fmt("%.4g", v); }
+
+nlohmann::json load(const fs::path& p) {
+  if (!fs::exists(p)) return nullptr;
+  try {
+    return nlohmann::json::parse(std::ifstream(p));
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
+// A table cell holding j[pointer] of file, or "-" when absent or not a number.
+std::string cell(const nlohmann::json& j, const std::string& file, const std::string& pointer) {
+  const nlohmann::json::json_pointer ptr(pointer);
+  if (j.is_null() || !j.contains(ptr) || !j.at(ptr).is_number()) return "<td>-</td>";
+  return "<td data-json='" + file + "#" + pointer + "'>" + g4(j.at(ptr).get<double>()) + "</td>";
+}
+
+std::string img_tag(const fs::path& png, const std::string& alt) {
+  if (!fs::exists(png)) return "<p class='notyet'>" + esc(alt) + ": the picture is missing.</p>\n";
+  return "<img alt='" + esc(alt) + "' src='data:image/png;base64," + base64(slurp(png)) + "'>\n";
+}
+
+// Writes out/<stem>.gp and renders out/<stem>.png with gnuplot; returns the img tag or a note.
+std::string gnuplot_png(const fs::path& out, const std::string& stem, const std::string& body,
+                        const std::string& alt, int w = 760, int h = 440) {
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << w << "," << h << " font 'sans,10'\nset output '"
+     << (out / (stem + ".png")).string() << "'\nset datafile separator ','\n"
+     << body;
+  clumplib::atomic_write((out / (stem + ".gp")).string(), gp.str());
+  fs::remove(out / (stem + ".png"));
+  const std::string cmd = "gnuplot '" + (out / (stem + ".gp")).string() + "' 2>>'" +
+                          (out / "gnuplot.log").string() + "'";
+  if (std::system(cmd.c_str()) != 0 || !fs::exists(out / (stem + ".png")))
+    return "<p class='notyet'>" + esc(alt) +
+           ": gnuplot could not draw the plot (gnuplot.log)</p>\n";
+  return img_tag(out / (stem + ".png"), alt);
+}
+
+void write_csv(const fs::path& file, const std::vector<std::string>& columns,
+               const std::vector<std::vector<std::string>>& rows) {
+  std::ostringstream o;
+  for (size_t i = 0; i < columns.size(); ++i) o << (i ? "," : "") << columns[i];
+  o << "\n";
+  for (const auto& r : rows) {
+    for (size_t i = 0; i < r.size(); ++i) o << (i ? "," : "") << r[i];
+    o << "\n";
+  }
+  clumplib::atomic_write(file.string(), o.str());
+}
+
+std::string num_or_empty(const nlohmann::json& v) {
+  return v.is_number() ? fmt("%.9g", v.get<double>()) : "";
+}
+
+// Tables 2 and 3 of one calibration (the study's form), with their CSV files.
+std::string calibration_tables(const fs::path& out, const nlohmann::json& cal,
+                               const std::string& method) {
+  const std::string base = "/tables/" + method;
+  const nlohmann::json::json_pointer bp(base);
+  if (cal.is_null() || !cal.contains(bp)) return "";
+  const auto& t = cal.at(bp);
+  std::ostringstream h;
+  h << "<h3>" << method << " (" << t.value("lab_runs", 0) << " lab runs"
+    << (t.value("converged", false) ? "" : ", not converged") << ")</h3>\n";
+  h << "<table id='table2_" << method
+    << "'><tr><th>microproperty (Table 2)</th><th>initial</th><th>final</th></tr>\n";
+  std::vector<std::vector<std::string>> rows2, rows3;
+  for (size_t i = 0; i < t["microproperties"].size(); ++i) {
+    const auto& r = t["microproperties"][i];
+    const std::string p = base + "/microproperties/" + std::to_string(i);
+    h << "<tr><td>" << esc(r["name"].get<std::string>()) << "</td>"
+      << cell(cal, "calibration.json", p + "/initial")
+      << cell(cal, "calibration.json", p + "/final") << "</tr>\n";
+    rows2.push_back({r["name"], num_or_empty(r["initial"]), num_or_empty(r["final"])});
+  }
+  h << "</table>\n<table id='table3_" << method
+    << "'><tr><th>response (Table 3)</th><th>measured</th><th>initial</th><th>error %</th>"
+       "<th>final</th><th>error %</th><th></th></tr>\n";
+  for (size_t i = 0; i < t["responses"].size(); ++i) {
+    const auto& r = t["responses"][i];
+    const std::string p = base + "/responses/" + std::to_string(i);
+    h << "<tr><td>" << esc(r["name"].get<std::string>()) << "</td>"
+      << cell(cal, "calibration.json", p + "/measured")
+      << cell(cal, "calibration.json", p + "/initial")
+      << cell(cal, "calibration.json", p + "/initial_error_pct")
+      << cell(cal, "calibration.json", p + "/final")
+      << cell(cal, "calibration.json", p + "/final_error_pct") << "<td>"
+      << (r.value("fitted", false) ? "calibrated" : "predicted") << "</td></tr>\n";
+    rows3.push_back({r["name"], num_or_empty(r["measured"]), num_or_empty(r["initial"]),
+                     num_or_empty(r["final"]), r.value("fitted", false) ? "1" : "0"});
+  }
+  h << "</table>\n";
+  write_csv(out / ("table2_" + method + ".csv"), {"microproperty", "initial", "final"}, rows2);
+  write_csv(out / ("table3_" + method + ".csv"),
+            {"response", "measured", "initial", "final", "calibrated"}, rows3);
+  return h.str();
+}
+
+// The sweeps of the stepwise calibration, one panel per (microproperty, response): Fig. 6.
+std::string sweeps_plot(const fs::path& out, const nlohmann::json& cal,
+                        const dem::MeasuredData& measured) {
+  if (cal.is_null() || !cal.contains("sweeps") || cal["sweeps"].empty()) return "";
+  std::vector<std::vector<std::string>> rows;
+  const auto& sw = cal["sweeps"];
+  std::ostringstream gp;
+  const int panels = static_cast<int>(sw.size());
+  const int cols = panels > 2 ? 2 : panels, lines = (panels + cols - 1) / cols;
+  gp << "set multiplot layout " << lines << "," << cols
+     << " title 'Calibration sweeps, one microproperty at a time (cf. Coetzee and Nel 2014, Fig. "
+        "6)'\nset grid\nunset key\n";
+  for (int k = 0; k < panels; ++k) {
+    const std::string param = sw[k]["parameter"], key = sw[k]["response"];
+    int sweep = 0;
+    for (const auto& pts : sw[k]["sweeps"]) {
+      for (const auto& pt : pts)
+        rows.push_back(
+            {param, key, std::to_string(sweep), num_or_empty(pt[0]), num_or_empty(pt[1])});
+      ++sweep;
+    }
+    gp << "set xlabel '" << param << "' noenhanced\nset ylabel '" << key
+       << "' noenhanced\nset xtics rotate by -30\n";
+    if (param == "kn_N_m") gp << "set logscale x\n";
+    gp << "plot '" << (out / "sweeps.csv").string() << "' skip 1 using (strcol(1) eq '" << param
+       << "' && strcol(2) eq '" << key
+       << "' ? $4 : NaN):5:($3+1) with linespoints lw 2 pt 7 lc variable";
+    if (const dem::Response* r = measured.find(key))
+      gp << ", " << r->value << " with lines dt 2 lw 2 lc rgb 'black'";
+    gp << "\nunset logscale x\n";
+  }
+  gp << "unset multiplot\n";
+  write_csv(out / "sweeps.csv", {"microproperty", "response", "sweep", "value", "response_value"},
+            rows);
+  return gnuplot_png(out, "sweeps", gp.str(), "calibration sweeps", 760, 330 * lines + 40) +
+         "<p>Each line is one sweep of the microproperty with the others held; the dashed line is "
+         "the measured response. The colour is the pass.</p>\n";
+}
+
+std::string experiments_section(const fs::path& out, const nlohmann::json& ex,
+                                const dem::MeasuredData& measured) {
+  std::ostringstream h;
+  h << "<h2>The lab tests with the calibrated properties</h2>\n";
+  if (ex.is_null())
+    return h.str() + "<p class='notyet'>Not run: the calibration did not finish.</p>\n";
+  h << "<p>Each test with about " << ex.value("particles", 0)
+    << " clumps (the containers scaled to hold them; docs/experiments.md). Stiffnesses are "
+       "given at the study's full size.</p>\n<table id='experiments'><tr><th>test</th>"
+       "<th>quantity</th><th>simulated</th><th>measured</th></tr>\n";
+  std::vector<std::vector<std::string>> rows;
+  if (ex.contains("results"))
+    for (auto t = ex["results"].begin(); t != ex["results"].end(); ++t)
+      for (auto q = t.value().begin(); q != t.value().end(); ++q) {
+        if (!q.value().is_number() || q.key() == "sphere_steps") continue;
+        const dem::Response* m = measured.find(t.key() + "." + q.key());
+        h << "<tr><td>" << t.key() << "</td><td>" << q.key() << "</td>"
+          << cell(ex, "experiments.json", "/results/" + t.key() + "/" + q.key()) << "<td>"
+          << (m ? g4(m->value) : "") << "</td></tr>\n";
+        rows.push_back({t.key(), q.key(), num_or_empty(q.value()), m ? g4(m->value) : ""});
+      }
+  h << "</table>\n";
+  write_csv(out / "experiments.csv", {"test", "quantity", "simulated", "measured"}, rows);
+  if (ex.contains("errors"))
+    for (auto e = ex["errors"].begin(); e != ex["errors"].end(); ++e)
+      h << "<p class='notyet'>" << e.key() << " failed: " << esc(e.value().get<std::string>())
+        << "</p>\n";
+  // Compression: the load-displacement curve at the study's full size.
+  const nlohmann::json::json_pointer cp("/curves/compression.load_displacement");
+  const nlohmann::json::json_pointer kp("/results/compression");
+  if (ex.contains(cp) && ex.contains(kp)) {
+    const auto& r = ex.at(kp);
+    const double k = r.value("bulk_stiffness_N_m", 0.0),
+                 kf = r.value("bulk_stiffness_full_size_N_m", 0.0);
+    const double s = kf > 0 ? k / kf : 1;  // length scale of the reduced sample
+    std::vector<std::vector<std::string>> c;
+    // The start and end of cycle 2's loading branch, for the measured slope's line.
+    // Displacements from the start of cycle 1 (the settling under the preload left out).
+    double d0 = NAN, f0 = NAN, d1 = NAN, start = NAN;
+    for (const auto& row : ex.at(cp)["rows"]) {
+      if (row[0].get<double>() < 1) continue;
+      if (std::isnan(start)) start = row[3].get<double>();
+      const double disp_mm = (row[3].get<double>() - start) / s * 1e3;
+      const double load_kN = row[2].get<double>() / (s * s) / 1e3;
+      c.push_back({fmt("%g", row[0].get<double>()), fmt("%g", row[1].get<double>()),
+                   fmt("%.6g", load_kN), fmt("%.6g", disp_mm)});
+      if (row[0].get<double>() == 2 && row[1].get<double>() == 1) {
+        if (std::isnan(d0)) d0 = disp_mm, f0 = load_kN;
+        d1 = disp_mm;
+      }
+    }
+    write_csv(out / "compression_curve.csv", {"cycle", "loading", "load_kN", "displacement_mm"}, c);
+    std::ostringstream gp;
+    gp << "set xlabel 'lid displacement from the start of cycle 1 (mm, full size)'\nset ylabel "
+          "'lid load (kN, full size)'\n"
+       << "set grid\nset key top left\nset title 'Confined compression, three load cycles'\n"
+       << "plot '" << (out / "compression_curve.csv").string()
+       << "' skip 1 using 4:3 with linespoints lw 2 pt 7 ps 0.6 title 'simulated'";
+    const dem::Response* m = measured.find("compression.bulk_stiffness_full_size_N_m");
+    if (m && std::isfinite(d0) && d1 > d0) {
+      // kN per mm is N/m / 1e6.
+      write_csv(out / "compression_measured_slope.csv", {"displacement_mm", "load_kN"},
+                {{fmt("%.6g", d0), fmt("%.6g", f0)},
+                 {fmt("%.6g", d1), fmt("%.6g", f0 + m->value / 1e6 * (d1 - d0))}});
+      gp << ", '" << (out / "compression_measured_slope.csv").string()
+         << "' skip 1 using 1:2 with lines dt 2 lw 2 lc rgb 'black' title 'measured mean loading "
+            "slope'";
+    }
+    for (const auto& mc : measured.curves)
+      if (mc.experiment == "compression") {
+        std::vector<std::vector<std::string>> mr;
+        int li = -1, di = -1;
+        for (size_t i = 0; i < mc.curve.columns.size(); ++i) {
+          if (mc.curve.columns[i] == "load_N") li = static_cast<int>(i);
+          if (mc.curve.columns[i] == "displacement_m") di = static_cast<int>(i);
+        }
+        if (li < 0 || di < 0) continue;
+        for (const auto& row : mc.curve.rows)
+          mr.push_back({fmt("%.6g", row[li] / 1e3), fmt("%.6g", row[di] * 1e3)});
+        write_csv(out / "compression_measured.csv", {"load_kN", "displacement_mm"}, mr);
+        gp << ", '" << (out / "compression_measured.csv").string()
+           << "' skip 1 using 2:1 with points pt 6 title 'measured'";
+      }
+    gp << "\n";
+    h << "<h3>Compression</h3>\n"
+      << gnuplot_png(out, "compression", gp.str(), "compression curve")
+      << "<p>The study gives its measured curve only as a figure; its mean loading slope of "
+         "cycles 2 and 3 is drawn from the start of the simulated cycle 2. A measured-data file "
+         "with a compression curve is drawn as points.</p>\n";
+  }
+  // Hopper: mass in the hopper against time, per opening.
+  const nlohmann::json::json_pointer hp("/curves/hopper.mass_time");
+  if (ex.contains(hp)) {
+    std::vector<std::vector<std::string>> c;
+    std::vector<double> openings;
+    for (const auto& row : ex.at(hp)["rows"]) {
+      c.push_back({fmt("%.2f", row[0].get<double>()), fmt("%.6g", row[1].get<double>()),
+                   fmt("%.6g", row[2].get<double>())});
+      if (std::find(openings.begin(), openings.end(), row[0].get<double>()) == openings.end())
+        openings.push_back(row[0].get<double>());
+    }
+    write_csv(out / "hopper_mass_time.csv", {"opening_m", "time_s", "mass_kg"}, c);
+    std::ostringstream gp;
+    gp << "set xlabel 'time after opening (s)'\nset ylabel 'mass in the hopper (kg, reduced "
+          "sample)'\nset grid\nset key top right\nset title 'Hopper discharge'\nplot ";
+    for (size_t i = 0; i < openings.size(); ++i)
+      gp << (i ? ", " : "") << "'" << (out / "hopper_mass_time.csv").string()
+         << "' skip 1 using (abs($1-" << openings[i] << ")<1e-6 ? $2 : NaN):3 with lines lw 2 "
+         << "title 'opening " << fmt("%.2f", openings[i]) << " m'";
+    gp << "\n";
+    h << "<h3>Hopper discharge (the study's validation)</h3>\n"
+      << gnuplot_png(out, "hopper", gp.str(), "hopper mass-time curves");
+  }
+  if (ex.contains("pictures")) {
+    h << "<h3>Snapshots</h3>\n<div class='row'>";
+    for (auto p = ex["pictures"].begin(); p != ex["pictures"].end(); ++p)
+      h << "<figure>" << img_tag(out / p.value().get<std::string>(), p.key() + " snapshot")
+        << "<figcaption>" << p.key()
+        << (p.key() == "hopper" ? ": after the 0.15 m opening" : ": the pile")
+        << "</figcaption></figure>";
+    h << "</div>\n";
+  }
+  return h.str();
+}
+
+std::string diagnosis_section(const fs::path& out, const nlohmann::json& dg) {
+  std::ostringstream h;
+  h << "<h2>Diagnosis: what the calibrated model gets wrong, and why</h2>\n";
+  if (dg.is_null()) return h.str() + "<p class='notyet'>Not run.</p>\n";
+  h << "<p>The study's model (linear contact, no rolling resistance, overlaps counted twice in "
+       "the mass) calibrated on bulk density, angle of repose, bulk stiffness and wall friction; "
+       "every candidate extension re-calibrated and scored by chi<sup>2</sup> plus ln(n) per "
+       "free parameter (docs/calibration.md), with "
+    << dg.value("particles", 0) << " clumps per test.</p>\n"
+    << "<p class='verdict'>Cause: <b id='cause'>" << esc(dg.value("cause", std::string("none")))
+    << "</b>; score gain over the baseline <span data-json='diagnosis.json#/gain/score'>"
+    << g4(dg["gain"].value("score", 0.0))
+    << "</span> (decisive above 10). Held-out chi<sup>2</sup>: baseline "
+    << "<span data-json='diagnosis.json#/gain/heldout_chi2_baseline'>"
+    << g4(dg["gain"].value("heldout_chi2_baseline", 0.0)) << "</span>, "
+    << esc(dg.value("best_candidate", std::string())) << " "
+    << "<span data-json='diagnosis.json#/gain/heldout_chi2_extended'>"
+    << g4(dg["gain"].value("heldout_chi2_extended", 0.0)) << "</span>.</p>\n";
+  h << "<table id='diagnosis'><tr><th>response</th><th>measured</th><th>initial</th>"
+       "<th>baseline</th><th>error %</th><th>"
+    << esc(dg.value("best_candidate", std::string("extended")))
+    << "</th><th>error %</th><th>noise %</th></tr>\n";
+  std::vector<std::vector<std::string>> rows;
+  if (dg.contains("findings"))
+    for (size_t i = 0; i < dg["findings"].size(); ++i) {
+      const auto& f = dg["findings"][i];
+      const std::string p = "/findings/" + std::to_string(i);
+      h << "<tr><td>" << esc(f["response"].get<std::string>()) << "</td>"
+        << cell(dg, "diagnosis.json", p + "/measured") << cell(dg, "diagnosis.json", p + "/initial")
+        << cell(dg, "diagnosis.json", p + "/baseline")
+        << cell(dg, "diagnosis.json", p + "/baseline_error_pct")
+        << cell(dg, "diagnosis.json", p + "/extended")
+        << cell(dg, "diagnosis.json", p + "/extended_error_pct")
+        << cell(dg, "diagnosis.json", p + "/noise_pct") << "</tr>\n";
+      rows.push_back({f["response"], num_or_empty(f["measured"]), num_or_empty(f["initial"]),
+                      num_or_empty(f["baseline"]), num_or_empty(f["extended"]),
+                      num_or_empty(f["noise_pct"])});
+    }
+  h << "</table>\n";
+  write_csv(out / "diagnosis.csv",
+            {"response", "measured", "initial", "baseline", "extended", "noise_pct"}, rows);
+  h << "<table id='models'><tr><th>model</th><th>chi<sup>2</sup></th><th>score</th>"
+       "<th>free microproperties</th></tr>\n<tr><td>baseline</td>"
+    << cell(dg, "diagnosis.json", "/baseline/chi2") << cell(dg, "diagnosis.json", "/baseline/score")
+    << "<td>" << esc(dg["baseline"]["free"].dump()) << "</td></tr>\n";
+  if (dg.contains("candidates"))
+    for (size_t i = 0; i < dg["candidates"].size(); ++i) {
+      const std::string p = "/candidates/" + std::to_string(i);
+      h << "<tr><td>" << esc(dg["candidates"][i]["name"].get<std::string>()) << "</td>"
+        << cell(dg, "diagnosis.json", p + "/chi2") << cell(dg, "diagnosis.json", p + "/score")
+        << "<td>" << esc(dg["candidates"][i]["free"].dump()) << "</td></tr>\n";
+    }
+  h << "</table>\n<h3>What the baseline gets wrong</h3>\n<ul>";
+  if (!dg.contains("patterns") || dg["patterns"].empty()) h << "<li>nothing beyond the noise</li>";
+  for (const auto& p : dg.value("patterns", nlohmann::json::array()))
+    h << "<li>" << esc(p.get<std::string>()) << "</li>";
+  h << "</ul>\n";
+  for (const auto& n : dg.value("notes", nlohmann::json::array()))
+    h << "<p class='note'>" << esc(n.get<std::string>()) << "</p>\n";
+  return h.str();
+}
+
 }  // namespace
 
 void write_report(const fs::path& out, const clumplib::Library& lib,
-                  const nlohmann::json& inspect) {
+                  const dem::MeasuredData& measured) {
+  const nlohmann::json inspect = load(out / "inspect.json");
+  const nlohmann::json pictures = load(out / "pictures.json");
+  const nlohmann::json cal = load(out / "calibration.json");
+  const nlohmann::json ex = load(out / "experiments.json");
+  const nlohmann::json dg = load(out / "diagnosis.json");
+  const nlohmann::json run = load(out / "run.json");
   const std::vector<std::string> classes = {"equant", "long", "flat", "intermediate"};
   // Table 1 (ours), as JSON and CSV; the page shows exactly these numbers.
   nlohmann::json t1 = nlohmann::json::object();
@@ -143,10 +479,25 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
        "auto;color:#222}table{border-collapse:collapse;margin:1em 0}"
        "td,th{border:1px solid #bbb;padding:.3em "
        ".7em;text-align:right}th{background:#eee}td:first-child{text-align:left}"
-       ".notyet{color:#a40}</style></head><body>\n";
+       ".notyet{color:#a40}img{max-width:100%}figure{margin:1em 0}figcaption{color:#555;"
+       "font-size:.9em}.row{display:flex;gap:1em}.row figure{flex:1}"
+       ".verdict{font-size:1.15em;background:#f4f1e8;padding:.5em}</style></head><body>\n";
   h << "<h1>rockclump report</h1>\n<p>" << lib.templates.size() << " clump templates from "
     << inspect.size() << " scans; particle density " << lib.particle_density_kg_m3
     << " kg/m<sup>3</sup>.</p>\n";
+  if (!run.is_null()) {
+    h << "<p>Lab tests: about " << run.value("lab_particles", 0)
+      << " clumps per test in the calibration and the diagnosis ("
+      << run.value("calibration_rounds", 0) << " rounds), " << run.value("experiment_particles", 0)
+      << " in the lab tests with the calibrated properties; the study's containers held "
+         "thousands, and a test at full size takes hours (<code>rockclump experiment</code> "
+         "without <code>--particles</code>).</p>\n";
+    if (run.value("quick", false))
+      h << "<p class='notyet'>A quick run: lab tests this small give a pile of a few clumps, so "
+           "the angle of repose, and the friction calibrated from it, are mostly noise (see the "
+           "noise column of the diagnosis). Run without <code>--quick</code> for numbers to "
+           "use.</p>\n";
+  }
   h << "<h2>Shape classes and sizes (the study's Table 1)</h2>\n<table "
        "id='table1'><tr><th>class</th><th>% (ours)</th>"
        "<th>R<sub>min</sub> mm</th><th>R<sub>max</sub> mm</th><th>R<sub>ave</sub> mm</th><th>% "
@@ -196,12 +547,47 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
        "<code>pfc3d_n10</code> with the 10-sphere clumps and the rock's own mass, centre of mass "
        "and inertia, each with an example pour; <code>vtk_n*</code> with every clump and its scan "
        "for ParaView (open <code>library.vtm</code>).</p>\n";
-  h << "<h2 class='notyet'>Not yet in this version</h2>\n<p class='notyet'>"
-       "Pictures of scans beside their clumps; the virtual lab tests (fill, repose, compression, "
-       "wall friction, hopper, "
-       "tunnels); calibration (the study's Tables 2 and 3) and the diagnosis. The library "
-       "(library.json) can already be "
-       "used with <code>rockclump simulate</code>.</p>\n</body></html>\n";
+  // Pictures: the scans beside their clumps.
+  h << "<h2>Scans and their clumps</h2>\n";
+  if (pictures.is_array())
+    for (size_t i = 0; i < pictures.size(); ++i) {
+      const auto& p = pictures[i];
+      h << "<figure>";
+      if (p.contains("png"))
+        h << img_tag(out / p["png"].get<std::string>(), p["template"].get<std::string>());
+      else
+        h << "<p class='notyet'>" << esc(p.value("error", std::string("not rendered"))) << "</p>";
+      h << "<figcaption>" << esc(p["template"].get<std::string>()) << " ("
+        << esc(p["shape_class"].get<std::string>()) << "): the scan, then";
+      for (size_t k = 0; k < p["spheres"].size(); ++k)
+        h << (k ? "," : "") << " " << p["spheres"][k].get<int>() << " spheres (missing + excess "
+          << "<span data-json='pictures.json#/" << i << "/missing_plus_excess_pct/" << k << "'>"
+          << g4(p["missing_plus_excess_pct"][k].get<double>()) << "</span> %)";
+      h << "</figcaption></figure>\n";
+    }
+  h << "<h2>Calibration to the measured data</h2>\n";
+  if (cal.is_null()) {
+    h << "<p class='notyet'>Not run, or it failed (see the run's output).</p>\n";
+  } else {
+    h << "<p>Measured data: <code>" << esc(cal.value("measured", std::string()))
+      << "</code>. Lab runs with about " << cal.value("particles", 0)
+      << " clumps per test. First the study's procedure (one microproperty at a time, by sweeps "
+         "and linear interpolation), then all together by NLopt on a surrogate of those runs "
+         "(docs/calibration.md). The experiments below use the joint result "
+         "(<code>properties.json</code>).</p>\n"
+      << calibration_tables(out, cal, "stepwise") << calibration_tables(out, cal, "joint")
+      << sweeps_plot(out, cal, measured);
+  }
+  h << experiments_section(out, ex, measured);
+  h << diagnosis_section(out, dg);
+  h << "<h2 class='notyet'>Not yet in this version</h2>\n<p class='notyet'>The packed-bed tunnel "
+       "tests (tube removal and excavation) are not built yet, so the report has no tunnel "
+       "snapshots.</p>\n";
+  // The page checks its own pictures once loaded: a browser test reads these attributes.
+  h << "<script>window.addEventListener('load',function(){var ok=0,bad=0;"
+       "document.querySelectorAll('img').forEach(function(i){(i.complete&&i.naturalWidth>0)?ok++:"
+       "bad++;});document.body.setAttribute('data-images-loaded',ok);"
+       "document.body.setAttribute('data-images-broken',bad);});</script>\n</body></html>\n";
   clumplib::atomic_write((out / "report.html").string(), h.str());
 }
 

@@ -5,10 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include "clumplib/Library.h"
+#include "dem/measured.h"
 
 namespace rockclump_cli {
 
+// Inputs: the run's folder (inspect.json, pictures.json, calibration.json, experiments.json and
+// diagnosis.json are read when present), the library, the measured data. Writes report.html.
 void write_report(const std::filesystem::path& out, const clumplib::Library& lib,
-                  const nlohmann::json& inspect);
+                  const dem::MeasuredData& measured);
 
 }  // namespace rockclump_cli
