@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -33,6 +34,21 @@ struct Field {
   }
   Field operator[](size_t i) const { return {j.at(i), path + "/" + std::to_string(i), file}; }
   bool has(const std::string& key) const { return j.is_object() && j.contains(key); }
+  // A key outside `keys` is a typo or another program's field: refused, not ignored.
+  const Field& only(std::initializer_list<const char*> keys) const {
+    if (!j.is_object()) fail("must be an object");
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      bool known = false;
+      for (const char* k : keys) known = known || it.key() == k;
+      if (!known) {
+        std::string list;
+        for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
+        Field{it.value(), path.empty() ? it.key() : path + "/" + it.key(), file}.fail(
+            "unknown key (a library file has here: " + list + ")");
+      }
+    }
+    return *this;
+  }
   size_t size() const {
     if (!j.is_array()) fail("must be a list");
     return j.size();
@@ -76,6 +92,7 @@ struct Field {
 };
 
 MassModel read_mass(const Field& f) {
+  f.only({"mass_kg", "centre_of_mass_m", "inertia_kgm2"});
   MassModel m;
   m.mass_kg = f["mass_kg"].positive();
   m.centre_of_mass_m = f["centre_of_mass_m"].vec3();
@@ -160,7 +177,7 @@ Library library_from_json(const std::string& text, const std::string& file) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     std::string what = e.what();
     const size_t cut = what.find("] ");
     throw LibraryError(file + ": not valid JSON (truncated?): " +
@@ -173,9 +190,15 @@ Library library_from_json(const std::string& text, const std::string& file) {
   if (version != kLibraryVersion)
     top["version"].fail("is " + std::to_string(version) + "; this rockclump reads version " +
                         std::to_string(kLibraryVersion));
+  top.only({"format", "version", "material", "fit", "templates", "classes"});
   Library lib;
+  top["material"].only({"particle_density_kg_m3"});
   lib.particle_density_kg_m3 = top["material"]["particle_density_kg_m3"].positive();
+  // Rock is 1000 to 5000 kg/m3; beyond 100..30000 the unit is wrong (g/cm3, or g/m3).
+  if (lib.particle_density_kg_m3 < 100 || lib.particle_density_kg_m3 > 30000)
+    top["material"]["particle_density_kg_m3"].fail("must be 100 to 30000 kg/m3 (check the unit)");
   const Field fit = top["fit"];
+  fit.only({"spheres", "init", "seed", "volume_rel_tol"});
   for (size_t i = 0; i < fit["spheres"].size(); ++i)
     lib.fit.spheres.push_back(fit["spheres"][i].integer());
   lib.fit.init = fit["init"].text();
@@ -184,6 +207,8 @@ Library library_from_json(const std::string& text, const std::string& file) {
   const Field ts = top["templates"];
   for (size_t t = 0; t < ts.size(); ++t) {
     const Field f = ts[t];
+    f.only({"name", "source", "content_hash", "unit", "class", "equivalent_diameter_m",
+            "mesh_volume_m3", "elongation", "flatness", "sphericity", "convexity", "clumps"});
     Template x;
     x.name = f["name"].text();
     x.source = f["source"].text();
@@ -202,6 +227,9 @@ Library library_from_json(const std::string& text, const std::string& file) {
     const Field cs = f["clumps"];
     for (size_t c = 0; c < cs.size(); ++c) {
       const Field cf = cs[c];
+      cf.only({"spheres", "spheres_m", "body_to_scan", "metrics", "mass_models", "seconds"});
+      cf["body_to_scan"].only({"rotation", "translation_m"});
+      cf["mass_models"].only({"uncorrected", "union", "mesh"});
       TemplateClump tc;
       tc.spheres = cf["spheres"].integer();
       const Field sp = cf["spheres_m"];
@@ -216,6 +244,9 @@ Library library_from_json(const std::string& text, const std::string& file) {
       tc.clump.rotation = cf["body_to_scan"]["rotation"].mat3();
       tc.clump.translation_m = cf["body_to_scan"]["translation_m"].vec3();
       const Field m = cf["metrics"];
+      m.only({"volume_error_pct", "missing_volume_pct", "excess_volume_pct",
+              "rms_surface_distance_m", "max_surface_distance_m", "mesh_volume_m3",
+              "union_volume_m3", "sphere_volume_sum_m3", "overlap_ratio", "voxel_size_m"});
       ClumpMetrics& mt = tc.clump.metrics;
       mt.volume_error_pct = m["volume_error_pct"].number();
       mt.missing_volume_pct = m["missing_volume_pct"].non_negative();

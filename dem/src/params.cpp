@@ -114,15 +114,15 @@ std::vector<const Params*> Params::dicts(const std::string& key) const {
   return out;
 }
 
-void Params::reject_unused() const {
+void Params::reject_unused(const std::string& doc) const {
   for (const auto& [key, e] : entries_) {
     if (!e.used)
-      throw DemError(e.v.where + ": unknown key '" + key + "'",
-                     "check the spelling; see docs/scenario.md");
-    if (const auto* p = std::get_if<std::shared_ptr<Params>>(&e.v.value)) (*p)->reject_unused();
+      throw DemError(e.v.where + ": unknown key '" + key + "'", "check the spelling; see " + doc);
+    if (const auto* p = std::get_if<std::shared_ptr<Params>>(&e.v.value)) (*p)->reject_unused(doc);
     if (const auto* list = std::get_if<ParamValue::List>(&e.v.value))
       for (const ParamValue& v : *list)
-        if (const auto* q = std::get_if<std::shared_ptr<Params>>(&v.value)) (*q)->reject_unused();
+        if (const auto* q = std::get_if<std::shared_ptr<Params>>(&v.value))
+          (*q)->reject_unused(doc);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "dem/contact/contact_law.h"
 #include "dem/dem_error.h"
 
 namespace dem {
@@ -12,6 +13,10 @@ Properties read_properties(const Params& p) {
   if (!(out.particle_density_kg_m3 > 0) || !std::isfinite(out.particle_density_kg_m3))
     throw DemError(p.where_of("particle_density_kg_m3") + ": must be positive",
                    "the study measured 2610 kg/m3");
+  if (out.particle_density_kg_m3 < kMinDensity_kg_m3 ||
+      out.particle_density_kg_m3 > kMaxDensity_kg_m3)
+    throw DemError(p.where_of("particle_density_kg_m3") + ": must be 100 to 30000 kg/m3",
+                   "check the unit (kg/m3); the study measured 2610");
   const std::string mm = p.text("mass_model");
   try {
     out.mass_model = clumplib::parse_mass_model(mm);
@@ -34,10 +39,13 @@ Properties read_properties(const Params& p) {
   out.wall_friction = w.number("friction");
   if (!(out.wall_friction >= 0) || !std::isfinite(out.wall_friction))
     throw DemError(w.where_of("friction") + ": wall friction must not be negative", "use 0 to 2");
+  if (out.wall_friction > kMaxFriction)
+    throw DemError(w.where_of("friction") + ": wall friction above 10 is not plausible",
+                   "use 0 to 2");
   out.time_step_safety = p.number("time_step_safety", 0.2);
   if (!(out.time_step_safety > 0 && out.time_step_safety <= 1))
     throw DemError(p.where_of("time_step_safety") + ": must be in (0, 1]", "0.2 is the default");
-  p.reject_unused();
+  p.reject_unused("docs/experiments.md");
   return out;
 }
 

@@ -58,7 +58,7 @@ nlohmann::json read_json_file(const std::string& path) {
   s << in.rdbuf();
   try {
     return nlohmann::json::parse(s.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     std::string what = e.what();
     const size_t cut = what.find("] ");
     if (cut != std::string::npos) what = what.substr(cut + 2);

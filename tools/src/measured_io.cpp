@@ -38,6 +38,8 @@ dem::Response response(const nlohmann::json& j, const std::string& experiment,
   if (!(r.uncertainty > 0))
     throw dem::DemError(where + "/uncertainty: must be positive", "a measurement has some");
   if (r.value == 0) throw dem::DemError(where + "/value: must not be 0", "");
+  const std::string bad = dem::implausible(r.key(), r.value);
+  if (!bad.empty()) throw dem::DemError(where + "/value: " + bad, "docs/calibration.md");
   return r;
 }
 
@@ -80,6 +82,8 @@ dem::MeasuredData read_measured(const std::string& path, int* particles_out) {
     throw dem::DemError(w + "/version: unsupported", "this rockclump reads version 1");
   const std::vector<std::string> known = dem::measurable_responses();
   dem::MeasuredData d;
+  if (j.contains("source") && !j["source"].is_string())
+    throw dem::DemError(w + "/source: must be a string", "where the numbers come from");
   d.source = j.value("source", "");
   int particles = 0;
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -144,6 +148,9 @@ dem::MeasuredData read_measured(const std::string& path, int* particles_out) {
     }
   }
   if (d.responses.empty()) throw dem::DemError(w + "holds no measured response", "");
+  if (!d.find("material.particle_density_kg_m3"))
+    throw dem::DemError(w + "/material/particle_density_kg_m3: missing",
+                        "the calibration starts from the measured particle density");
   if (particles_out) *particles_out = particles;
   return d;
 }

@@ -37,4 +37,10 @@ struct MeasuredData {
 // Throws nothing; used to validate files and to choose what to run.
 std::vector<std::string> measurable_responses();
 
+// Inputs: a response key (experiment.quantity) and a measured value. Output: empty when the
+// value is physically possible, else what is wrong with it, e.g. "an angle must be 0 to 90
+// degrees" (densities 10..30000 kg/m3, porosities and fractions 0..1, angles 0..90 degrees,
+// friction coefficients 0..10, stiffnesses, masses and rates positive and finite).
+std::string implausible(const std::string& key, double value);
+
 }  // namespace dem

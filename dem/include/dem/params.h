@@ -42,7 +42,7 @@ class Params {
   std::string where_of(const std::string& key) const;
 
   // Throws DemError naming the first key no getter took, here or in any nested dictionary used.
-  void reject_unused() const;
+  void reject_unused(const std::string& doc = "docs/scenario.md") const;
 
  private:
   struct Entry {

@@ -1,8 +1,18 @@
 #include "dem/contact/contact_law.h"
 
+#include <cstdio>
+
 #include <cmath>
 
 #include "dem/dem_error.h"
+
+namespace {
+std::string fmt_g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+}  // namespace
 
 namespace dem {
 namespace {
@@ -41,6 +51,10 @@ ContactLaw ContactLaw::from_params(const Params& contact) {
   law.friction_ = contact.number("friction", 0.0);
   if (law.friction_ < 0)
     throw DemError(contact.where_of("friction") + ": friction must not be negative", "use 0 to 2");
+  if (law.friction_ > kMaxFriction)
+    throw DemError(contact.where_of("friction") + ": friction " + fmt_g(law.friction_) +
+                       " is beyond the plausible " + fmt_g(kMaxFriction),
+                   "use 0 to 2");
   const std::string normal = contact.text("normal", "linear");
   // Defaults follow what is given: a dashpot when a damping ratio is, a shear spring when a
   // shear stiffness or a friction is (so friction without ks_N_m is an error, not silently lost).
@@ -82,6 +96,10 @@ ContactLaw ContactLaw::from_params(const Params& contact) {
         throw DemError(from.where_of(c.key) + ": '" + c.key + "' must be " +
                            (c.positive ? "positive" : "at least 0"),
                        "check the value");
+      if (v > c.max)
+        throw DemError(from.where_of(c.key) + ": '" + c.key + "' is " + fmt_g(v) +
+                           ", beyond the plausible " + fmt_g(c.max),
+                       "check the unit: the key's name gives it");
       if (std::string(c.key) == "poisson_ratio" && !(v < 0.5))
         throw DemError(from.where_of(c.key) + ": Poisson's ratio must be below 0.5",
                        "rock is about 0.25");
