@@ -49,7 +49,8 @@ rockclump_test(test_tools
   tools/test_library_cli.cpp
   tools/test_export_engines.cpp
   tools/test_experiment_cli.cpp
-  tools/test_run_cli.cpp)
+  tools/test_run_cli.cpp
+  tools/test_bad_inputs.cpp)
 rockclump_test(test_dem
   dem/test_normal_impact.cpp
   dem/test_sliding_and_rolling.cpp

@@ -1,0 +1,63 @@
+// The bad-input catalogue (docs/bad-input.md, tests/corpus/bad_inputs/catalogue.json): every
+// reader (scans, libraries, scenarios, properties, measured data) is given at least 15 broken
+// inputs, and each gets exactly its recorded line `error: FILE: what (hint)`, exit code 2 and no
+// output. The page lists the same lines, so what a user reads is what the program says.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "support/run.h"
+
+namespace {
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+const std::string kCorpus = std::string(ROCKCLUMP_SOURCE_DIR) + "/tests/corpus/";
+
+}  // namespace
+
+TEST(BadInputs, EveryBrokenInputOfEveryReaderGetsItsOneDocumentedErrorLineAndExitCodeTwo) {
+  const auto cat = nlohmann::json::parse(testshapes::slurp(kCorpus + "bad_inputs/catalogue.json"));
+  const std::string doc =
+      testshapes::slurp(std::string(ROCKCLUMP_SOURCE_DIR) + "/docs/bad-input.md");
+  std::map<std::string, int> per_reader;
+  for (const auto& x : cat) {
+    const std::string file = kCorpus + x["file"].get<std::string>();
+    SCOPED_TRACE(x["reader"].get<std::string>() + " " + x["name"].get<std::string>());
+    ASSERT_TRUE(x.contains("message")) << "not recorded: make_bad_inputs.py --record";
+    testshapes::TempDir out;
+    std::string args = x["command"].get<std::string>();
+    args = replace_all(args, "{}", "'" + file + "'");
+    args = replace_all(args, "LIB", "'" + kCorpus + "bad_inputs/library_base.json'");
+    args = replace_all(args, "OUT", out.path().string());
+    const auto r = testshapes::run_rockclump(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    std::string errors;
+    size_t lines = 0;
+    for (size_t at = 0; at < r.err.size();) {
+      const size_t end = r.err.find('\n', at);
+      const std::string line = r.err.substr(at, end == std::string::npos ? end : end - at);
+      if (line.rfind("error: ", 0) == 0) errors += (lines++ ? "\n" : "") + line;
+      at = end == std::string::npos ? r.err.size() : end + 1;
+    }
+    EXPECT_EQ(lines, 1u) << r.err;
+    const std::string want = x["message"].get<std::string>();
+    EXPECT_EQ(replace_all(replace_all(errors, file, "FILE"), out.path().string(), "OUT"), want);
+    EXPECT_NE(doc.find(replace_all(want, "|", "\\|")), std::string::npos)
+        << "docs/bad-input.md is out of date: make_bad_inputs.py --doc docs/bad-input.md";
+    // Nothing half-written: the scratch folder holds no output file.
+    size_t files = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(out.path()))
+      files += e.is_regular_file();
+    EXPECT_EQ(files, 0u);
+    ++per_reader[x["reader"].get<std::string>()];
+  }
+  for (const char* reader : {"mesh", "library", "scenario", "properties", "measured"})
+    EXPECT_GE(per_reader[reader], 15) << reader;
+}
