@@ -62,7 +62,8 @@ rockclump_test(test_experiments dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/t
 target_include_directories(test_experiments PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 rockclump_test(test_calibration dem/test_calibration.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp
-  ${PROJECT_SOURCE_DIR}/tools/src/measured_io.cpp ${PROJECT_SOURCE_DIR}/tools/src/library_builder.cpp)
+  ${PROJECT_SOURCE_DIR}/tools/src/measured_io.cpp ${PROJECT_SOURCE_DIR}/tools/src/library_builder.cpp
+  ${PROJECT_SOURCE_DIR}/tools/src/calibration_jobs.cpp)
 target_include_directories(test_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_calibration PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 rockclump_test(test_layering test_layering.cpp)
@@ -72,4 +73,9 @@ if(ROCKCLUMP_FUZZ)
   add_executable(fuzz_load_mesh fuzz/fuzz_load_mesh.cpp)
   target_link_libraries(fuzz_load_mesh PRIVATE meshio)
   target_link_options(fuzz_load_mesh PRIVATE -fsanitize=fuzzer)
+  add_executable(fuzz_read_json fuzz/fuzz_read_json.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp
+    ${PROJECT_SOURCE_DIR}/tools/src/measured_io.cpp ${PROJECT_SOURCE_DIR}/tools/src/library_builder.cpp)
+  target_include_directories(fuzz_read_json PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
+  target_link_libraries(fuzz_read_json PRIVATE meshio shapefit clumplib dem nlohmann_json::nlohmann_json TBB::tbb)
+  target_link_options(fuzz_read_json PRIVATE -fsanitize=fuzzer)
 endif()

@@ -174,6 +174,12 @@ def entries():
 
 
 def write_inputs():
+    # The valid form of each JSON reader's input: the fuzzer's seeds beside the broken ones.
+    os.makedirs(os.path.join(out, "valid"), exist_ok=True)
+    for name, base in [("scenario", SCENARIO), ("properties", PROPS), ("measured", MEASURED)]:
+        with open(os.path.join(out, "valid", name + ".json"), "w") as f:
+            json.dump(base, f, indent=1)
+            f.write("\n")
     old = {}
     if os.path.exists(catalogue_path):
         with open(catalogue_path) as f:
@@ -188,7 +194,7 @@ def write_inputs():
                  "command": COMMANDS[reader]}
         prev = old.get((reader, name))
         if prev and prev.get("file") == rel and "message" in prev:
-            entry["message"] = prev["message"]
+            entry["message"], entry["exit_code"] = prev["message"], prev.get("exit_code")
         cat.append(entry)
     # The mesh reader: the committed corpus of broken scans.
     for fn in sorted(os.listdir(os.path.join(here, "bad"))):
@@ -197,7 +203,7 @@ def write_inputs():
                  "file": os.path.join("bad", fn), "command": COMMANDS["mesh"]}
         prev = old.get(("mesh", name))
         if prev and "message" in prev:
-            entry["message"] = prev["message"]
+            entry["message"], entry["exit_code"] = prev["message"], prev.get("exit_code")
         cat.append(entry)
     with open(catalogue_path, "w") as f:
         json.dump(cat, f, indent=1)

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "calibration_jobs.h"
 #include "clumplib/library_io.h"
 #include "dem/calibrate.h"
 #include "dem/dem_error.h"
@@ -90,6 +91,33 @@ TEST(Surrogate, AFamilyWithOneRunBorrowsTheBaselinesSlopes) {
   m.friction = 0.6 * 1.6;
   EXPECT_NEAR(s.predict("repose.angle_deg", m), 30 + 6.0 / std::log(1.6) * std::log(1.6), 1e-6);
   EXPECT_NEAR(s.leverage("repose.angle_deg", own[0].micro), 1.0, 1e-9);
+}
+
+// The main job hands the calibration's lab runs to the diagnosis through calibration.json.
+TEST(LabRuns, JsonRoundTripKeepsEveryMicropropertyModelChoiceAndResponse) {
+  dem::LabRun r;
+  r.micro.mass_model = "mesh";
+  r.micro.normal = "hertz_mindlin";
+  r.micro.spheres_per_clump = 35;
+  r.micro.poisson_ratio = 0.21;
+  double v = 1.5;
+  for (const auto& n : dem::microproperty_names()) r.micro.set(n, v *= 1.7);
+  r.lab.value = {{"fill.bulk_density_kg_m3", 1357.25}, {"repose.angle_deg", 33.125}};
+  r.lab.spread = {{"fill.bulk_density_kg_m3", 12.5}, {"repose.angle_deg", 1.75}};
+  r.lab.seeds = 3;
+  const auto back = rockclump_cli::lab_runs_from_json(
+      nlohmann::json::parse(rockclump_cli::lab_runs_json({r, r}).dump()));
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].micro.mass_model, "mesh");
+  EXPECT_EQ(back[1].micro.normal, "hertz_mindlin");
+  EXPECT_EQ(back[1].micro.spheres_per_clump, 35);
+  EXPECT_EQ(back[1].micro.poisson_ratio, 0.21);
+  for (const auto& n : dem::microproperty_names()) EXPECT_EQ(back[1].micro.get(n), r.micro.get(n));
+  EXPECT_EQ(back[1].lab.value, r.lab.value);
+  EXPECT_EQ(back[1].lab.spread, r.lab.spread);
+  EXPECT_EQ(back[1].lab.seeds, 3);
+  EXPECT_THROW(rockclump_cli::lab_runs_from_json(nlohmann::json::parse(R"([{"micro": {}}])")),
+               dem::DemError);
 }
 
 TEST(MeasuredFile, TheStudysDataReadsWithItsSixMeasuredValues) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "dem/dem_error.h"
 #include "measured_io.h"
 
 namespace rockclump_cli {
@@ -35,6 +36,42 @@ CalibrationOutcome calibrate_measured(const clumplib::Library& lib, const dem::M
     out.tables["joint"] = tables_json(out.final);
   }
   return out;
+}
+
+nlohmann::json lab_runs_json(const std::vector<dem::LabRun>& runs) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& r : runs) {
+    nlohmann::json m = {{"mass_model", r.micro.mass_model},
+                        {"normal", r.micro.normal},
+                        {"spheres_per_clump", r.micro.spheres_per_clump},
+                        {"poisson_ratio", r.micro.poisson_ratio}};
+    for (const auto& n : dem::microproperty_names()) m[n] = r.micro.get(n);
+    j.push_back(
+        {{"micro", m}, {"value", r.lab.value}, {"spread", r.lab.spread}, {"seeds", r.lab.seeds}});
+  }
+  return j;
+}
+
+std::vector<dem::LabRun> lab_runs_from_json(const nlohmann::json& j) {
+  std::vector<dem::LabRun> runs;
+  try {
+    for (const auto& e : j) {
+      dem::LabRun r;
+      const auto& m = e.at("micro");
+      r.micro.mass_model = m.at("mass_model").get<std::string>();
+      r.micro.normal = m.at("normal").get<std::string>();
+      r.micro.spheres_per_clump = m.at("spheres_per_clump").get<int>();
+      r.micro.poisson_ratio = m.at("poisson_ratio").get<double>();
+      for (const auto& n : dem::microproperty_names()) r.micro.set(n, m.at(n).get<double>());
+      r.lab.value = e.at("value").get<std::map<std::string, double>>();
+      r.lab.spread = e.at("spread").get<std::map<std::string, double>>();
+      r.lab.seeds = e.at("seeds").get<int>();
+      runs.push_back(r);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw dem::DemError(std::string("lab runs: ") + e.what(), "run the calibration again");
+  }
+  return runs;
 }
 
 nlohmann::json tables_json(const dem::CalibrationResult& c) {

@@ -26,6 +26,11 @@ CalibrationOutcome calibrate_measured(const clumplib::Library& lib, const dem::M
                                       const std::string& method, const dem::Extension* extension,
                                       const dem::CalibrationOptions& o);
 
+// Lab runs to and from JSON (the microproperties, each response's mean and spread, the seeds),
+// so that a later stage can reuse them. Throws dem::DemError for a malformed entry.
+nlohmann::json lab_runs_json(const std::vector<dem::LabRun>& runs);
+std::vector<dem::LabRun> lab_runs_from_json(const nlohmann::json& j);
+
 // The study's Tables 2 and 3 for one calibration: as JSON and printed.
 nlohmann::json tables_json(const dem::CalibrationResult& c);
 void print_tables(const dem::CalibrationResult& c);

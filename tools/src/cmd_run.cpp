@@ -304,10 +304,14 @@ Runner add_run(CLI::App& app) {
                      std::to_string(sizes.lab_particles) + " clumps per test)");
       try {
         const CalibrationOutcome c = calibrate_measured(lib, measured, "both", nullptr, co);
+        std::vector<dem::LabRun> runs = c.stepwise.runs;
+        if (c.tables.contains("joint"))
+          runs.insert(runs.end(), c.final.runs.begin(), c.final.runs.end());
         nlohmann::json j = {{"measured", a->measured},
                             {"particles", sizes.lab_particles},
                             {"tables", c.tables},
-                            {"sweeps", sweeps_json(c)}};
+                            {"sweeps", sweeps_json(c)},
+                            {"runs", lab_runs_json(runs)}};
         clumplib::atomic_write(props_json.string(), properties_json(c.final.final).dump(1) + "\n");
         clumplib::atomic_write(cal_json.string(), j.dump(1) + "\n");
         stamps.mark("calibrate", k5);
@@ -370,7 +374,7 @@ Runner add_run(CLI::App& app) {
 
     // 7. diagnose
     const fs::path diag_json = out / "diagnosis.json";
-    const std::string k7 = hex(fnv(lab_key + " diagnose 2"));
+    const std::string k7 = hex(fnv(lab_key + fingerprint(cal_json) + " diagnose 3"));
     if (stamps.fresh("diagnose", k7, {diag_json})) {
       stage_line(7, "diagnose", "up to date");
     } else {
@@ -381,7 +385,15 @@ Runner add_run(CLI::App& app) {
       o.lab = co.lab;
       o.noise_seeds = sizes.noise_seeds;
       o.max_rounds = sizes.rounds;
+      // The calibration's runs are runs of the baseline's model at the same lab size: its
+      // surrogate starts from them.
       try {
+        if (calibrated) {
+          const nlohmann::json cj = load_json_or_null(cal_json);
+          if (cj.is_object() && cj.value("particles", -1) == sizes.lab_particles &&
+              cj.contains("runs"))
+            o.previous = lab_runs_from_json(cj["runs"]);
+        }
         nlohmann::json j = diagnosis_json(dem::diagnose(lib, measured, o));
         j["particles"] = sizes.lab_particles;
         clumplib::atomic_write(diag_json.string(), j.dump(1) + "\n");

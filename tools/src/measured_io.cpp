@@ -72,7 +72,11 @@ nlohmann::json value_json(const dem::Response& r) {
 }  // namespace
 
 dem::MeasuredData read_measured(const std::string& path, int* particles_out) {
-  const nlohmann::json j = read_json_file(path);
+  return measured_from_json(read_json_file(path), path, particles_out);
+}
+
+dem::MeasuredData measured_from_json(const nlohmann::json& j, const std::string& path,
+                                     int* particles_out) {
   const std::string w = path + ": ";
   if (!j.is_object()) throw dem::DemError(w + "must be a JSON object", "");
   if (j.value("format", "") != kFormat)

@@ -14,6 +14,10 @@ namespace rockclump_cli {
 // (0: a full-size lab). Throws dem::DemError with `FILE: /pointer: what` for a bad file.
 dem::MeasuredData read_measured(const std::string& path, int* particles_out = nullptr);
 
+// The same from parsed JSON; `path` names the file in messages.
+dem::MeasuredData measured_from_json(const nlohmann::json& j, const std::string& path,
+                                     int* particles_out = nullptr);
+
 // For calibrate and diagnose: reads both, printing the error line and returning false for a
 // bad one; particles gets setup.particles.
 bool read_measured_and_library(const std::string& measured_path, const std::string& library_path,

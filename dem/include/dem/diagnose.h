@@ -90,6 +90,10 @@ struct DiagnoseOptions {
   int noise_seeds = 3;  // the study's start is run with this many seeds for the noise
   double decisive = 10;
   int max_rounds = 3;  // verified optima per model's calibration (CalibrationOptions)
+  // Lab runs made before with the same lab options (e.g. by the study's calibration): each
+  // model's surrogate also fits those of its family, so fewer new runs are needed. Runs that
+  // lack one of the measured responses are not used.
+  std::vector<LabRun> previous;
   std::vector<std::string> candidates;  // empty: the whole registry
 };
 

@@ -209,9 +209,14 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
   co.max_rounds = o.max_rounds;
   co.noise = out.noise;
   say("calibrating the baseline");
-  const CalibrationResult base =
-      calibrate_joint(lib, d, start, free, base_fit, co, {LabRun{start, repeat}});
-  std::vector<LabRun> runs = {LabRun{start, repeat}};
+  std::vector<LabRun> runs;
+  for (const LabRun& r : o.previous) {
+    bool complete = true;
+    for (const std::string& k : keys) complete = complete && r.lab.value.count(k);
+    if (complete) runs.push_back(r);
+  }
+  runs.push_back(LabRun{start, repeat});
+  const CalibrationResult base = calibrate_joint(lib, d, start, free, base_fit, co, runs);
   runs.insert(runs.end(), base.runs.begin(), base.runs.end());
   out.baseline.name = "baseline";
   out.baseline.micro = base.final;

@@ -45,7 +45,7 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
   w.add_wall(cyl);
   const double a = R / std::sqrt(2.0);  // the square inside the cylinder
   pour(run, lib, props, static_cast<int>(std::ceil(1.3 * at_rim)), Eigen::Vector3d(-a, -a, 1.6 * H),
-       Eigen::Vector3d(a, a, 3.8 * H), seed);
+       Eigen::Vector3d(a, a, 3.8 * H), seed, at_rim);
   if (o.progress) o.progress("pouring " + std::to_string(run.bodies.size()) + " clumps");
   settle(run, 2.5 + 2.0 * std::sqrt(s), 0.02);
   strike_off(run, H);

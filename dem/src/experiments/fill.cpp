@@ -24,7 +24,7 @@ double fill_box(Run& run, const clumplib::Library& lib, const Properties& props,
   // reach above that region.
   add_box(run.world, L, L, 3.2 * L, props.wall_friction);
   pour(run, lib, props, static_cast<int>(std::ceil(1.3 * at_rim)), Eigen::Vector3d(0, 0, 1.6 * L),
-       Eigen::Vector3d(L, L, 3.0 * L), seed);
+       Eigen::Vector3d(L, L, 3.0 * L), seed, at_rim);
   if (o.progress)
     o.progress("poured " + std::to_string(run.bodies.size()) +
                " clumps by t = " + std::to_string(run.world.time_s()) + " s");

@@ -38,8 +38,10 @@ int add_rectangle(World& w, double x0, double x1, double y0, double y1, double z
                   const std::string& name);
 
 // Pours `count` clumps from a region [lo, hi] (seeded), recording their templates and volumes.
+// When no more fit for 3 s of pouring, the pour ends if at least `enough` are in (negative: all
+// are needed), else throws DemError.
 void pour(Run& run, const clumplib::Library& lib, const Properties& props, int count,
-          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed);
+          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed, int enough = -1);
 
 // Runs until the clumps' RMS speed is below v_m_s (checked every 0.01 s) or t_max_s more
 // seconds have passed. Clumps below z_remove_m are removed on the way (fallen off a platform).
