@@ -160,6 +160,8 @@ def entries():
                     ["source"], ["material"]):
         add("measured", *c)
     add("measured", "wrong_format", "another file's format name", edited(MEASURED, ["format"], "other"))
+    add("measured", "format_number", "a number as the format (found by fuzzing: it crashed)",
+        edited(MEASURED, ["format"], 7))
     add("measured", "unknown_test", "a lab test rockclump does not know",
         edited(MEASURED, ["tests", "shear_box"], {"angle_deg": {"value": 30, "uncertainty": 1}}))
     add("measured", "zero_uncertainty", "an uncertainty of zero",

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "cli_common.h"
+#include "clumplib/library_io.h"
 #include "dem/dem_error.h"
 #include "dem/properties.h"
 #include "json_params.h"
-#include "library_builder.h"
 
 namespace rockclump_cli {
 
@@ -79,7 +80,8 @@ dem::MeasuredData measured_from_json(const nlohmann::json& j, const std::string&
                                      int* particles_out) {
   const std::string w = path + ": ";
   if (!j.is_object()) throw dem::DemError(w + "must be a JSON object", "");
-  if (j.value("format", "") != kFormat)
+  // (value() would throw nlohmann's type_error for a format that is not a string.)
+  if (!j.contains("format") || !j["format"].is_string() || j["format"] != kFormat)
     throw dem::DemError(w + "/format: not a measured-data file",
                         std::string("\"format\": \"") + kFormat + "\"");
   if (!j.contains("version") || !j["version"].is_number_integer() || j["version"] != kVersion)
@@ -167,7 +169,13 @@ bool read_measured_and_library(const std::string& measured_path, const std::stri
     print_located_error(e.what(), e.hint());
     return false;
   }
-  return read_library_or_report(library_path, lib);
+  try {
+    lib = clumplib::read_library(library_path);
+    return true;
+  } catch (const clumplib::LibraryError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return false;
+  }
 }
 
 nlohmann::json measured_json(const dem::MeasuredData& d, int particles) {
