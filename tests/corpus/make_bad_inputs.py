@@ -207,14 +207,22 @@ def write_inputs():
         if prev and "message" in prev:
             entry["message"], entry["exit_code"] = prev["message"], prev.get("exit_code")
         cat.append(entry)
+    save(cat)
+
+
+def load():
+    with open(catalogue_path) as f:
+        return json.load(f)
+
+
+def save(cat):
     with open(catalogue_path, "w") as f:
         json.dump(cat, f, indent=1)
         f.write("\n")
 
 
 def record(exe):
-    with open(catalogue_path) as f:
-        cat = json.load(f)
+    cat = load()
     with tempfile.TemporaryDirectory() as tmp:
         lib = os.path.join(out, "library_base.json")
         for x in cat:
@@ -228,19 +236,15 @@ def record(exe):
                 x["exit_code"], x["message"] = -1, "(still running after 20 s)"
                 continue
             x["exit_code"] = r.returncode
-            # The line with the file name replaced, so the record does not depend on where the
-            # checkout is.
-            # Progress lines go to stderr too; the record is the error line(s).
+            # The error line(s) only (progress lines go to stderr too), with the file's path
+            # replaced, so the record does not depend on where the checkout is.
             errors = [l for l in r.stderr.splitlines() if l.startswith("error: ")]
             x["message"] = "\n".join(errors).replace(path, "FILE").replace(tmp, "OUT")
-    with open(catalogue_path, "w") as f:
-        json.dump(cat, f, indent=1)
-        f.write("\n")
+    save(cat)
 
 
 def doc(path):
-    with open(catalogue_path) as f:
-        cat = json.load(f)
+    cat = load()
     titles = {"mesh": "Scans (STL, PLY, OBJ, OFF): `rockclump inspect`",
               "library": "Clump libraries: `rockclump library show` (and every command that reads one)",
               "scenario": "Scenarios: `rockclump simulate`",
