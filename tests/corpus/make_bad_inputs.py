@@ -236,10 +236,12 @@ def record(exe):
                 x["exit_code"], x["message"] = -1, "(still running after 20 s)"
                 continue
             x["exit_code"] = r.returncode
-            # The error line(s) only (progress lines go to stderr too), with the file's path
-            # replaced, so the record does not depend on where the checkout is.
+            # The error line(s) only (progress lines go to stderr too), with the paths of the
+            # file, the library and the scratch folder replaced, so the record does not depend on
+            # where the checkout is.
             errors = [l for l in r.stderr.splitlines() if l.startswith("error: ")]
-            x["message"] = "\n".join(errors).replace(path, "FILE").replace(tmp, "OUT")
+            x["message"] = ("\n".join(errors).replace(path, "FILE").replace(tmp, "OUT")
+                            .replace(lib, "LIB"))
     save(cat)
 
 
@@ -254,7 +256,7 @@ def doc(path):
              "Generated from `tests/corpus/bad_inputs/catalogue.json` by",
              "`tests/corpus/make_bad_inputs.py --doc docs/bad-input.md`; `tests/tools/test_bad_inputs.cpp`",
              "runs every entry and requires exactly this line, exit code 2, and no output file.",
-             "FILE stands for the file's path. The inputs are in `tests/corpus/bad_inputs/<reader>/`",
+             "FILE stands for the file's path, LIB for a good library's, OUT for an output folder. The inputs are in `tests/corpus/bad_inputs/<reader>/`",
              "(scans: `tests/corpus/bad/`).", ""]
     for reader in ["mesh", "library", "scenario", "properties", "measured"]:
         rows = [x for x in cat if x["reader"] == reader]

@@ -34,7 +34,8 @@ TEST(BadInputs, EveryBrokenInputOfEveryReaderGetsItsOneDocumentedErrorLineAndExi
     testshapes::TempDir out;
     std::string args = x["command"].get<std::string>();
     args = replace_all(args, "{}", "'" + file + "'");
-    args = replace_all(args, "LIB", "'" + kCorpus + "bad_inputs/library_base.json'");
+    const std::string lib = kCorpus + "bad_inputs/library_base.json";
+    args = replace_all(args, "LIB", "'" + lib + "'");
     args = replace_all(args, "OUT", out.path().string());
     const auto r = testshapes::run_rockclump(args);
     EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -48,7 +49,10 @@ TEST(BadInputs, EveryBrokenInputOfEveryReaderGetsItsOneDocumentedErrorLineAndExi
     }
     EXPECT_EQ(lines, 1u) << r.err;
     const std::string want = x["message"].get<std::string>();
-    EXPECT_EQ(replace_all(replace_all(errors, file, "FILE"), out.path().string(), "OUT"), want);
+    EXPECT_EQ(
+        replace_all(replace_all(replace_all(errors, file, "FILE"), out.path().string(), "OUT"), lib,
+                    "LIB"),
+        want);
     EXPECT_NE(doc.find(replace_all(want, "|", "\\|")), std::string::npos)
         << "docs/bad-input.md is out of date: make_bad_inputs.py --doc docs/bad-input.md";
     // Nothing half-written: the scratch folder holds no output file.
