@@ -65,3 +65,23 @@ TEST(BadInputs, EveryBrokenInputOfEveryReaderGetsItsOneDocumentedErrorLineAndExi
   for (const char* reader : {"mesh", "library", "scenario", "properties", "measured"})
     EXPECT_GE(per_reader[reader], 15) << reader;
 }
+
+// The main job checks what it is given before it writes anything.
+TEST(BadInputs, RunRefusesBadMeasuredDataOrAnOutputFolderItCannotMakeBeforeWritingAnything) {
+  testshapes::TempDir d;
+  const std::string out = d.file("out");
+  const std::string measured = kCorpus + "bad_inputs/measured/porosity_above_one.json";
+  auto r = testshapes::run_rockclump("run --measured '" + measured + "' -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "error: " + measured +
+                       ": /tests/fill/porosity/value: a porosity must be between 0 and 1 "
+                       "(docs/calibration.md)\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // A folder below a file cannot be made, even by root.
+  const std::string file = d.write("a_file", "x");
+  r = testshapes::run_rockclump("run -o '" + file + "/out'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("error: " + file + "/out: cannot create the output folder: ", 0), 0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}

@@ -175,7 +175,7 @@ Runner add_run(CLI::App& app) {
     try {
       measured = read_measured(a->measured);
     } catch (const dem::DemError& e) {
-      std::cerr << "error: " << e.what() << " (" << e.hint() << ")\n";
+      print_located_error(e.what(), e.hint());
       return kExitBadInput;
     }
     const std::vector<std::string> files = expand_scan_paths({a->scans});
