@@ -3,6 +3,8 @@
 #include <iostream>
 #include <string>
 
+#include "clumplib/library_io.h"
+
 namespace rockclump_cli {
 
 // Exit codes: 0 all inputs fine; 1 some inputs of a batch failed, the rest was written;
@@ -24,6 +26,17 @@ inline void print_located_error(const std::string& what, const std::string& hint
   std::cerr << "error: " << what;
   if (!hint.empty()) std::cerr << " (" << hint << ")";
   std::cerr << "\n";
+}
+
+// Reads a library file; prints its one error line and returns false when it cannot be used.
+inline bool read_library_or_report(const std::string& file, clumplib::Library& out) {
+  try {
+    out = clumplib::read_library(file);
+    return true;
+  } catch (const clumplib::LibraryError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return false;
+  }
 }
 
 }  // namespace rockclump_cli

@@ -106,16 +106,6 @@ void attach_meshes(const clumplib::Library& L, clumplib::ExportOptions& opt) {
   }
 }
 
-bool read_library_or_report(const std::string& file, clumplib::Library& out) {
-  try {
-    out = clumplib::read_library(file);
-    return true;
-  } catch (const clumplib::LibraryError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return false;
-  }
-}
-
 std::vector<std::string> write_exports(const clumplib::Library& L, const std::string& dir) {
   std::vector<std::string> failed;
   std::vector<std::pair<clumplib::ExportTarget, int>> jobs;

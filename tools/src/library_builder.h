@@ -18,9 +18,6 @@ clumplib::Library build_library(const std::vector<std::string>& files, meshio::U
                                 const std::vector<int>& Ns, double density_kg_m3,
                                 std::vector<std::string>& errors);
 
-// Reads a library file; prints its one error line and returns false when it cannot be used.
-bool read_library_or_report(const std::string& file, clumplib::Library& out);
-
 // The scan behind each template, for the VTK export's rock surfaces; a scan that cannot be read
 // from its recorded path is skipped with a note on stderr (the spheres alone are still useful).
 void attach_meshes(const clumplib::Library& L, clumplib::ExportOptions& opt);

@@ -169,13 +169,7 @@ bool read_measured_and_library(const std::string& measured_path, const std::stri
     print_located_error(e.what(), e.hint());
     return false;
   }
-  try {
-    lib = clumplib::read_library(library_path);
-    return true;
-  } catch (const clumplib::LibraryError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return false;
-  }
+  return read_library_or_report(library_path, lib);
 }
 
 nlohmann::json measured_json(const dem::MeasuredData& d, int particles) {
