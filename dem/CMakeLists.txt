@@ -23,6 +23,8 @@ add_library(dem STATIC
   src/experiments/wall_friction.cpp
   src/experiments/hopper.cpp
   src/experiments/roll_off.cpp
+  src/experiments/tunnel.cpp
+  src/tunnel_visibility.cpp
   src/calibration/microproperties.cpp
   src/calibration/measured.cpp
   src/calibration/virtual_lab.cpp

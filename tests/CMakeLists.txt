@@ -57,7 +57,9 @@ rockclump_test(test_dem
   dem/test_rigid_rotation.cpp
   dem/test_settled_column.cpp
   dem/test_solver_errors.cpp
-  dem/test_wall_lists.cpp)
+  dem/test_wall_lists.cpp
+  dem/test_tube_wall.cpp
+  dem/test_tunnel_visibility.cpp)
 rockclump_test(test_experiments dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)
 target_include_directories(test_experiments PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")

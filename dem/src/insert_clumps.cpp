@@ -18,6 +18,15 @@ struct Rng {
   double uniform() { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 };
 
+// Uniform random rotation (Shoemake 1992).
+Eigen::Quaterniond random_rotation(Rng& rng) {
+  const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+  return Eigen::Quaterniond(
+             std::sqrt(u1) * std::cos(2 * M_PI * u3), std::sqrt(1 - u1) * std::sin(2 * M_PI * u2),
+             std::sqrt(1 - u1) * std::cos(2 * M_PI * u2), std::sqrt(u1) * std::sin(2 * M_PI * u3))
+      .normalized();
+}
+
 }  // namespace
 
 std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const InsertSpec& s,
@@ -35,9 +44,12 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
         "build it with -n " + std::to_string(s.spheres_per_clump));
   if (s.count <= 0 && !(s.mass_kg > 0))
     throw DemError("insert needs a count or a mass", "e.g. \"count\": 200");
+  if (!(s.size_scale > 0 && std::isfinite(s.size_scale)))
+    throw DemError("the clumps' size scale must be a positive number", "e.g. 3.2");
   if (!((s.region_max_m - s.region_min_m).array() > 0).all())
     throw DemError("the insertion region is empty", "region_max_m must exceed region_min_m");
   Rng rng{std::mt19937_64(s.seed)};
+  std::vector<std::pair<Eigen::Vector3d, double>> world_spheres;
   struct Placed {
     Eigen::Vector3d c;
     double r;
@@ -67,11 +79,13 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
     const size_t pick = s.templates.empty() ? rng.next() % pool.size() : given_pool[next_template];
     const clumplib::TemplateClump& tc = *pool[pick];
     const clumplib::MassModel& mm = tc.clump.mass(s.mass_model);
+    const double k = s.size_scale;
     double rb = 0;
     for (const auto& sp : tc.clump.spheres)
-      rb = std::max(rb, (sp.centre_m - mm.centre_of_mass_m).norm() + sp.radius_m);
+      rb = std::max(rb, k * ((sp.centre_m - mm.centre_of_mass_m).norm() + sp.radius_m));
     bool ok = false;
     Eigen::Vector3d at;
+    Eigen::Quaterniond q;
     for (int a = 0; a < s.max_attempts_per_clump && !ok; ++a) {
       for (int d = 0; d < 3; ++d)
         at[d] = s.region_min_m[d] + rb +
@@ -79,6 +93,14 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
       ok = ((s.region_max_m - s.region_min_m).array() > 2 * rb).all();
       for (const Placed& p : placed)
         if (ok && (p.c - at).squaredNorm() < (p.r + rb) * (p.r + rb)) ok = false;
+      if (ok && s.allowed) {
+        q = random_rotation(rng);
+        world_spheres.clear();
+        for (const auto& sp : tc.clump.spheres)
+          world_spheres.push_back(
+              {at + q * (k * (sp.centre_m - mm.centre_of_mass_m)), k * sp.radius_m});
+        ok = s.allowed(world_spheres);
+      }
     }
     if (!ok && s.as_many_as_fit) break;  // the region is full for now
     ++next_template;
@@ -89,20 +111,18 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
           m.str(),
           "enlarge the region (a loose pour needs about 3 times the bulk volume) or insert fewer");
     }
-    // Uniform random rotation (Shoemake 1992).
-    const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
-    const Eigen::Quaterniond q(
-        std::sqrt(u1) * std::cos(2 * M_PI * u3), std::sqrt(1 - u1) * std::sin(2 * M_PI * u2),
-        std::sqrt(1 - u1) * std::cos(2 * M_PI * u2), std::sqrt(u1) * std::sin(2 * M_PI * u3));
+    if (!s.allowed) q = random_rotation(rng);
     BodySpec b;
     b.spheres = tc.clump.spheres;
     b.mass = mm;
-    b.mass.mass_kg *= s.density_scale;
-    b.mass.inertia_kgm2 *= s.density_scale;
+    for (auto& sp : b.spheres) sp.centre_m *= k, sp.radius_m *= k;
+    b.mass.centre_of_mass_m *= k;
+    b.mass.mass_kg *= s.density_scale * k * k * k;
+    b.mass.inertia_kgm2 *= s.density_scale * std::pow(k, 5);
     b.orientation = q.normalized();
     b.velocity_m_s = s.velocity_m_s;
     // Put the centre of mass at `at`.
-    b.position_m = at - b.orientation * mm.centre_of_mass_m;
+    b.position_m = at - b.orientation * b.mass.centre_of_mass_m;
     bodies.push_back(world.add_body(b));
     if (templates_out) templates_out->push_back(pool_template[pick]);
     placed.push_back({at, rb});

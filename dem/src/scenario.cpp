@@ -81,6 +81,7 @@ Wall read_wall(const Params& p) {
     if (!(w.radius_m > 0)) throw DemError(p.where_of("radius_m") + ": radius must be positive", "");
     w.axial_min_m = p.number("axial_min_m", -INFINITY);
     w.axial_max_m = p.number("axial_max_m", INFINITY);
+    w.two_sided = p.flag("two_sided", false);
   } else if (type == "mesh") {
     w.kind = Wall::Kind::triangles;
     for (const auto& t : p.rows("triangles_m")) {
@@ -162,7 +163,7 @@ void check_inside(const World& w) {
           << " (outside the domain)";
         throw DemError(m.str(), "place bodies on the side its normal points to");
       }
-      if (wall.kind == Wall::Kind::cylinder) {
+      if (wall.kind == Wall::Kind::cylinder && !wall.two_sided) {
         const Eigen::Vector3d rel = x - wall.point_m;
         const double s = rel.dot(wall.normal);
         if (s >= wall.axial_min_m && s <= wall.axial_max_m &&

@@ -373,8 +373,9 @@ void World::build_wall_list(size_t wi) {
     } else if (w.kind == Wall::Kind::cylinder) {
       const Eigen::Vector3d rel = x - w.point_m;
       const double s = rel.dot(w.normal);
+      const double gap = w.radius_m - (rel - s * w.normal).norm();
       near = s >= w.axial_min_m - reach && s <= w.axial_max_m + reach &&
-             w.radius_m - (rel - s * w.normal).norm() < reach;
+             (w.two_sided ? std::abs(gap) : gap) < reach;
     } else {
       for (size_t ti = 0; ti < w.triangles.size(); ++ti) {
         const auto& tr = w.triangles[ti];
@@ -549,10 +550,15 @@ void World::add_wall_contacts() {
         if (s < w.axial_min_m || s > w.axial_max_m) continue;
         const Eigen::Vector3d rho = rel - s * n0;
         const double rn = rho.norm();
-        if (rn > 0 && w.radius_m - rn < r) {
-          const Eigen::Vector3d out = rho / rn;
-          hits.push_back({p0 + s * n0 + w.radius_m * out, out, r - (w.radius_m - rn), 0, 0});
-        }
+        if (!(rn > 0)) continue;
+        const Eigen::Vector3d out = rho / rn;
+        // Inner surface: the wall is outward from the sphere. A thin tube's outer surface is
+        // inward when the sphere is outside it.
+        const double gap = w.radius_m - rn;  // > 0: the sphere's centre is inside
+        if (w.two_sided && gap < 0 && -gap < r)
+          hits.push_back({p0 + s * n0 + w.radius_m * out, -out, r + gap, 0, 0});
+        else if (gap < r && (gap >= 0 || !w.two_sided))
+          hits.push_back({p0 + s * n0 + w.radius_m * out, out, r - gap, 0, 0});
       } else {
         const size_t t0 = list ? list->tri_begin[c] : 0,
                      t1 = list ? list->tri_begin[c + 1] : tris.size();

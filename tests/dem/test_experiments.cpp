@@ -167,3 +167,72 @@ TEST(Experiments, AWiderHopperOpeningDischargesFasterAndLeavesLessBehind) {
   EXPECT_LT(r.scalar("residual_mass_0.40_m_kg"), r.scalar("residual_mass_0.25_m_kg"));
   EXPECT_LE(r.scalar("residual_mass_0.25_m_kg"), r.scalar("residual_mass_0.15_m_kg"));
 }
+
+namespace {
+
+// An experiment's settings, as `--set KEY=VALUE` gives them.
+dem::Params settings(
+    std::initializer_list<std::pair<std::string, std::variant<double, std::string>>> kv) {
+  dem::Params p("--set");
+  for (const auto& [k, v] : kv) {
+    dem::ParamValue pv;
+    pv.where = "--set " + k;
+    if (std::holds_alternative<double>(v))
+      pv.value = std::get<double>(v);
+    else
+      pv.value = std::get<std::string>(v);
+    p.set(k, pv);
+  }
+  return p;
+}
+
+std::string refusal(const std::string& experiment, const dem::Params& s) {
+  dem::ExperimentOptions o;
+  o.particles = 1;
+  o.settings = s;
+  try {
+    dem::run_experiment(experiment, library(), props(), o);
+  } catch (const dem::DemError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+dem::ExperimentResult tunnel(const std::string& bed, double d_mm, int particles, int seeds) {
+  dem::ExperimentOptions o;
+  o.particles = particles;
+  o.seeds = seeds;
+  o.settings = settings({{"bed", bed}, {"method", std::string("tube")}, {"diameter_mm", d_mm}});
+  return dem::run_experiment("tunnel", library(), props(), o);
+}
+
+}  // namespace
+
+TEST(Experiments, TunnelSettingsAreCheckedBeforeAnythingRuns) {
+  // Each of these would pour a bed for minutes if it were not refused first.
+  EXPECT_EQ(refusal("tunnel", settings({{"bed", std::string("gravel")}})),
+            "--set bed: unknown bed 'gravel'");
+  EXPECT_EQ(refusal("tunnel", settings({{"colour", std::string("red")}})),
+            "--set colour: unknown key 'colour'");
+  EXPECT_EQ(refusal("tunnel", settings({{"diameter_mm", 500.0}})),
+            "--set diameter_mm: must be between 5 and 200");
+  EXPECT_EQ(refusal("tunnel",
+                    settings({{"bed", std::string("layered")}, {"axis", std::string("vertical")}})),
+            "--set bed: the layered bed is for horizontal tunnels");
+  EXPECT_EQ(refusal("tunnel", settings({{"bed", std::string("annular")},
+                                        {"method", std::string("excavation")}})),
+            "--set bed: the annular bed is for vertical tubes");
+  EXPECT_EQ(refusal("tunnel", settings({{"method", 3.0}})), "--set method: must be a string");
+  EXPECT_EQ(refusal("fill", settings({{"bed", std::string("layered")}})),
+            "--set bed: unknown key 'bed'");
+}
+
+TEST(Experiments, ATubeStandingInAScaledBedKeepsItsSpaceFreeUntilItIsWithdrawn) {
+  // Scaled clumps (x 3.2, about 100 mm) poured around a 30 mm tube, a few dozen per bed, so
+  // several beds are cheap. While the tube stands no sphere reaches into its space: the
+  // section is free but for the contacts' overlaps. Withdrawn, it can only lose that.
+  const auto r = tunnel("scaled", 30, 1, 4);
+  EXPECT_GT(r.scalar("free_fraction_with_tube"), 0.99);
+  EXPECT_LE(r.scalar("free_fraction"), r.scalar("free_fraction_with_tube") + 1e-9);
+  EXPECT_GT(r.scalar("bed_clumps"), 8);  // about 3.5 clumps across the 300 mm box, 2 along
+}

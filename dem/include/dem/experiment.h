@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "clumplib/Library.h"
+#include "dem/params.h"
 #include "dem/properties.h"
 
 namespace dem {
@@ -19,6 +20,9 @@ struct ExperimentOptions {
   int seeds = 1;      // repeats with insertion seeds seed, seed + 1, ...
   uint64_t seed = 1;
   std::string out_dir;  // curves (CSV) and VTK snapshots go here; empty: nothing written
+  // An experiment's own settings (the tunnel's bed, method, axis, ...), by name; a setting the
+  // experiment does not take is an error before anything runs.
+  Params settings{"--set"};
   std::function<void(const std::string& what)> progress;
 };
 
@@ -41,12 +45,16 @@ struct ExperimentResult {
   double scalar(const std::string& name) const;  // throws DemError when absent
 };
 
-// Inputs: experiment name (fill, repose, compression, wall-friction, hopper, roll-off), library,
-// properties, options. Output: the measured result. Throws DemError for an unknown name, a library
-// without clumps of properties.spheres_per_clump spheres or without templates, or a run that blows
-// up.
+// Inputs: experiment name (fill, repose, compression, wall-friction, hopper, roll-off, tunnel),
+// library, properties, options. Output: the measured result. Throws DemError for an unknown name, a
+// library without clumps of properties.spheres_per_clump spheres or without templates, or a run
+// that blows up.
 ExperimentResult run_experiment(const std::string& name, const clumplib::Library& lib,
                                 const Properties& props, const ExperimentOptions& options);
+
+// Checks an experiment's name and its settings (run_experiment does so before running); throws
+// DemError naming the setting (or the name) that is wrong.
+void check_experiment_settings(const std::string& name, const Params& settings);
 
 // The experiments run_experiment knows, in the study's order.
 std::vector<std::string> experiment_names();

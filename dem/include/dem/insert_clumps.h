@@ -2,6 +2,7 @@
 // overlapping, none crossing the region's sides) and random orientations, by count or by mass.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,13 @@ struct InsertSpec {
   Eigen::Vector3d region_min_m = Eigen::Vector3d::Zero(), region_max_m = Eigen::Vector3d::Zero();
   uint64_t seed = 1;
   double density_scale = 1.0;  // particle density / the library's (calibration varies it)
+  // Every clump enlarged by this factor about its centre of mass (the study's scaled beds,
+  // x 3.2): mass x s^3, inertia x s^5.
+  double size_scale = 1.0;
+  // When set, a placement (position and orientation, drawn together) is taken only if allowed
+  // says yes to the clump's spheres in the world (centre, radius), e.g. all clear of a tube
+  // standing in the region; otherwise anywhere in the region.
+  std::function<bool(const std::vector<std::pair<Eigen::Vector3d, double>>& spheres)> allowed;
   int max_attempts_per_clump = 2000;
   // For pouring in waves: stop quietly at the first clump that finds no room, keep clear of the
   // bodies already in the region, and take the templates in this order (indices into

@@ -61,9 +61,12 @@ struct Wall {
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
   // triangles (polygons, boxes, hopper meshes): two-sided, in the pose at time 0.
   std::vector<std::array<Eigen::Vector3d, 3>> triangles;
-  // cylinder: inner surface, axis through point_m along `normal`, radius, axial extent.
+  // cylinder: inner surface, axis through point_m along `normal`, radius, axial extent; with
+  // two_sided, both surfaces of a thin tube (particles outside a tube placed in a bed, or on
+  // either side of an annulus's outer tube). Its ends have no contact.
   double radius_m = 0, axial_min_m = -std::numeric_limits<double>::infinity(),
          axial_max_m = std::numeric_limits<double>::infinity();
+  bool two_sided = false;
   double friction = 0;
   WallMotion motion;
   double start_s = 0, end_s = std::numeric_limits<double>::infinity();  // present in [start, end)

@@ -16,15 +16,23 @@ namespace {
 
 using Fn = ExperimentResult (*)(const clumplib::Library&, const Properties&,
                                 const ExperimentOptions&, uint64_t);
+// Reads an experiment's settings (marking them used), throwing DemError for a bad one.
+using Check = void (*)(const Params&);
 
-const std::vector<std::pair<std::string, Fn>>& registry() {
-  static const std::vector<std::pair<std::string, Fn>> table = {
-      {"fill", lab::fill},
-      {"repose", lab::repose},
-      {"compression", lab::compression},
-      {"wall-friction", lab::wall_friction},
-      {"hopper", lab::hopper},
-      {"roll-off", lab::roll_off}};
+struct Entry {
+  std::string name;
+  Fn run;
+  Check check;  // null: the experiment takes no settings
+};
+
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> table = {{"fill", lab::fill, nullptr},
+                                           {"repose", lab::repose, nullptr},
+                                           {"compression", lab::compression, nullptr},
+                                           {"wall-friction", lab::wall_friction, nullptr},
+                                           {"hopper", lab::hopper, nullptr},
+                                           {"roll-off", lab::roll_off, nullptr},
+                                           {"tunnel", lab::tunnel, lab::check_tunnel_settings}};
   return table;
 }
 
@@ -54,19 +62,30 @@ double ExperimentResult::scalar(const std::string& name) const {
 
 std::vector<std::string> experiment_names() {
   std::vector<std::string> n;
-  for (const auto& [k, f] : registry()) n.push_back(k);
+  for (const Entry& e : registry()) n.push_back(e.name);
   return n;
+}
+
+static const Entry& find(const std::string& name) {
+  std::string names;
+  for (const Entry& e : registry()) {
+    if (e.name == name) return e;
+    names += (names.empty() ? "" : ", ") + e.name;
+  }
+  throw DemError("unknown experiment '" + name + "'", "one of: " + names);
+}
+
+void check_experiment_settings(const std::string& name, const Params& settings) {
+  const Entry& e = find(name);
+  if (e.check) e.check(settings);
+  settings.reject_unused("docs/experiments.md");
 }
 
 ExperimentResult run_experiment(const std::string& name, const clumplib::Library& lib,
                                 const Properties& props, const ExperimentOptions& o) {
-  Fn fn = nullptr;
-  std::string names;
-  for (const auto& [k, f] : registry()) {
-    if (k == name) fn = f;
-    names += (names.empty() ? "" : ", ") + k;
-  }
-  if (!fn) throw DemError("unknown experiment '" + name + "'", "one of: " + names);
+  const Fn fn = find(name).run;
+  // Settings are checked before anything runs, so a misspelt one costs no simulation.
+  check_experiment_settings(name, o.settings);
   if (lib.templates.empty()) throw DemError("the library has no templates", "build one first");
   if (o.seeds < 1) throw DemError("seeds must be at least 1", "");
   if (o.particles < 0) throw DemError("particles must not be negative", "");

@@ -32,6 +32,13 @@ double mean_clump_volume_m3(const clumplib::Library& lib, const Properties& prop
   return v / n;
 }
 
+double bounding_radius_m(const clumplib::TemplateClump& tc, clumplib::MassModelKind m) {
+  const Eigen::Vector3d c = tc.clump.mass(m).centre_of_mass_m;
+  double rb = 0;
+  for (const auto& sp : tc.clump.spheres) rb = std::max(rb, (sp.centre_m - c).norm() + sp.radius_m);
+  return rb;
+}
+
 double scale_for(int particles, int full_count) {
   if (particles <= 0) return 1.0;
   return std::cbrt(static_cast<double>(particles) / full_count);
@@ -68,15 +75,24 @@ std::vector<int> add_box(World& w, double sx, double sy, double h, double fricti
 }
 
 void pour(Run& run, const clumplib::Library& lib, const Properties& props, int count,
-          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed, int enough) {
+          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed, int enough,
+          const PourShape& shape) {
   // As from a hopper: the templates are drawn once (so the size distribution is the library's,
   // whatever fits when), and every 0.05 s the region above the container takes as many more of
   // them as it has room for.
   std::vector<int> candidates;
+  const double narrowest = (hi - lo).minCoeff();
   for (size_t i = 0; i < lib.templates.size(); ++i)
-    if (lib.templates[i].with_spheres(props.spheres_per_clump))
+    if (const auto* c = lib.templates[i].with_spheres(props.spheres_per_clump)) {
+      if (shape.skip_misfits &&
+          2 * shape.size_scale * bounding_radius_m(*c, props.mass_model) >= narrowest)
+        continue;
       candidates.push_back(static_cast<int>(i));
+    }
   mean_clump_volume_m3(lib, props);  // the error when there are none
+  if (candidates.empty())
+    throw DemError("no clump of the library fits the pouring region",
+                   "use a larger container (fewer --particles cuts it)");
   std::mt19937_64 rng(seed);
   std::vector<int> order(count);
   for (int& t : order) t = candidates[rng() % candidates.size()];
@@ -89,6 +105,9 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
   s.as_many_as_fit = true;
   s.avoid_existing = true;
   s.max_attempts_per_clump = 200;
+  s.size_scale = shape.size_scale;
+  s.allowed = shape.allowed;
+  const double volume_scale = std::pow(shape.size_scale, 3);
   s.velocity_m_s = Eigen::Vector3d(0, 0, -1.0);  // poured, not dropped from rest: clears faster
   size_t done = 0;
   double last_progress = run.world.time_s();
@@ -103,7 +122,8 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
       run.templates.push_back(tmpl[i]);
       run.union_volume_m3.push_back(lib.templates[tmpl[i]]
                                         .with_spheres(props.spheres_per_clump)
-                                        ->clump.metrics.union_volume_m3);
+                                        ->clump.metrics.union_volume_m3 *
+                                    volume_scale);
     }
     done += b.size();
     if (!b.empty()) last_progress = run.world.time_s();

@@ -2,6 +2,7 @@
 // walls, pouring, settling, and measuring a packing. Internal to dem.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct Run {
 // The mean volume of the library's clumps (their union volume) at props.spheres_per_clump.
 double mean_clump_volume_m3(const clumplib::Library& lib, const Properties& props);
 
+// A clump's bounding radius about its centre of mass (m).
+double bounding_radius_m(const clumplib::TemplateClump& tc, clumplib::MassModelKind mass_model);
+
 // Linear scale of the container so that it holds about `particles` clumps when it holds
 // `full_count` at full size (1 when particles is 0).
 double scale_for(int particles, int full_count);
@@ -37,11 +41,22 @@ std::vector<int> add_box(World& w, double side_x_m, double side_y_m, double heig
 int add_rectangle(World& w, double x0, double x1, double y0, double y1, double z_m, double friction,
                   const std::string& name);
 
+// What is poured, beyond the library: clumps enlarged (the scaled beds) and where in the region
+// they may appear (clear of a tube standing in it).
+struct PourShape {
+  double size_scale = 1.0;
+  // Leave out the templates whose bounding sphere is wider than the region's narrowest side
+  // (they could only wait at the back of the line).
+  bool skip_misfits = false;
+  std::function<bool(const std::vector<std::pair<Eigen::Vector3d, double>>& spheres)> allowed;
+};
+
 // Pours `count` clumps from a region [lo, hi] (seeded), recording their templates and volumes.
 // When no more fit for 3 s of pouring, the pour ends if at least `enough` are in (negative: all
 // are needed), else throws DemError.
 void pour(Run& run, const clumplib::Library& lib, const Properties& props, int count,
-          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed, int enough = -1);
+          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed, int enough = -1,
+          const PourShape& shape = {});
 
 // Runs until the clumps' RMS speed is below v_m_s (checked every 0.01 s) or t_max_s more
 // seconds have passed. Clumps below z_remove_m are removed on the way (fallen off a platform).
@@ -81,5 +96,10 @@ ExperimentResult hopper(const clumplib::Library&, const Properties&, const Exper
                         uint64_t seed);
 ExperimentResult roll_off(const clumplib::Library&, const Properties&, const ExperimentOptions&,
                           uint64_t seed);
+ExperimentResult tunnel(const clumplib::Library&, const Properties&, const ExperimentOptions&,
+                        uint64_t seed);
+// Reads and checks the tunnel's settings (bed, method, axis, diameter_mm, steps); throws
+// DemError naming the setting.
+void check_tunnel_settings(const Params& settings);
 
 }  // namespace dem::lab

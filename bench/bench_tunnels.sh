@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The study's packed-bed tunnels over several beds (sec. 5.1: five beds per tube): horizontal
+# tubes withdrawn from the real, scaled and layered beds, and how often each tunnel is fully
+# visible before and after the collapsed clumps are cleared, beside the study's findings. The
+# beds are shortened along the tunnel (--particles, default 1: the shortest, about 200 mm with
+# the default rocks), so they are easier to see through than the study's 300 mm. A benchmark,
+# not a test: a real or layered bed takes 3 to 5 minutes on one core, a scaled one seconds.
+# Usage: bench/bench_tunnels.sh [LIBRARY.json]   (SEEDS=5 BEDS="real scaled layered"
+#        DIAMETERS="15 30 60" PARTICLES=1 in the environment)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+exe="$here/build/tools/rockclump"
+[ -x "$exe" ] || { echo "build first: tools/bootstrap build"; exit 2; }
+lib="${1:-}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+if [ -z "$lib" ]; then
+  lib="$work/library.json"
+  "$exe" library build "$here/scans/default" -n 10 -o "$lib" >/dev/null
+fi
+props="$here/scans/study/calibrated_properties.json"
+SEEDS="${SEEDS:-5}" BEDS="${BEDS:-real scaled layered}" DIAMETERS="${DIAMETERS:-15 30 60}"
+PARTICLES="${PARTICLES:-1}"
+declare -A study=([real]="mostly zero; some stable once cleared" [scaled]="partial, 1-2 full; zero for 30, 60"
+  [layered]="15 mm all full; most full or partial")
+printf "%-8s %4s %6s %9s %9s %9s %9s %8s\n" bed mm seeds free full full_clr collapsed "wall s"
+for bed in $BEDS; do
+  for d in $DIAMETERS; do
+    start=$(date +%s)
+    j="$work/$bed-$d.json"
+    "$exe" experiment tunnel --library "$lib" --props "$props" --particles "$PARTICLES" \
+      --seeds "$SEEDS" --set bed="$bed" --set diameter_mm="$d" --json >"$j" 2>/dev/null ||
+      { echo "$bed $d failed" >&2; continue; }
+    python3 - "$j" "$bed" "$d" "$SEEDS" "$(($(date +%s) - start))" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+print("%-8s %4s %6s %5.2f+-%-4.2f %9.2f %9.2f %9.1f %8s" % (sys.argv[2], sys.argv[3], sys.argv[4],
+      d["free_fraction"], d.get("free_fraction_spread", 0), d["fully_visible"],
+      d["fully_visible_cleared"], d["collapsed_clumps"], sys.argv[5]))
+PY
+  done
+  echo "         study: ${study[$bed]}"
+done
+echo "free: mean free fraction +- spread over the seeds; full, full_clr: fraction of beds fully"
+echo "visible before and after clearing; collapsed: mean clumps in the tunnel's space."
