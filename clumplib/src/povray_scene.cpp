@@ -109,7 +109,7 @@ std::string povray_clump_scene(const Template& t, const SourceMesh& rock_m,
 
 std::string povray_snapshot_scene(const std::vector<SnapshotSphere>& spheres,
                                   const std::vector<std::array<Eigen::Vector3d, 3>>& walls_m,
-                                  const PictureSize& size) {
+                                  const PictureSize& size, const Eigen::Vector3d& view) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (const auto& s : spheres) {
     lo = lo.cwiseMin(s.centre_m - Eigen::Vector3d::Constant(s.radius_m));
@@ -120,8 +120,7 @@ std::string povray_snapshot_scene(const std::vector<SnapshotSphere>& spheres,
   const double extent = std::max({(hi - lo).maxCoeff(), 1e-3});
   std::ostringstream o;
   o << "// a DEM snapshot: " << spheres.size() << " spheres, world frame, mm\n"
-    << header(centre, Eigen::Vector3d(0.3, 1, -0.45), 1.25 * extent, 1.0 * extent, size)
-    << "plane { z, " << lo.z() * kMm
+    << header(centre, view, 1.25 * extent, 1.0 * extent, size) << "plane { z, " << lo.z() * kMm
     << " texture { pigment { rgb <0.93,0.93,0.90> } finish { ambient 0.2 diffuse 0.7 } } }\n";
   for (const auto& s : spheres)
     o << "sphere { " << v3(s.centre_m) << ", " << s.radius_m * kMm << " texture { pigment { "

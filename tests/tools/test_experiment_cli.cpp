@@ -50,6 +50,40 @@ TEST(ExperimentCli, BadPropertiesGetOneErrorLineNamingTheKey) {
                        "hertz_mindlin)\n");
 }
 
+TEST(ExperimentCli, ATunnelInAScaledBedWritesItsStagesAndSnapshots) {
+  testshapes::TempDir d;
+  const std::string lib = library(d), props = d.write("props.json", kProps);
+  const auto r = testshapes::run_rockclump(
+      "experiment tunnel --set bed=scaled --set diameter_mm=30 --particles 1 --library '" + lib +
+      "' --props '" + props + "' --json -o '" + d.file("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["free_fraction_with_tube"].get<double>(), 0.99);
+  EXPECT_TRUE(std::filesystem::exists(d.file("out/tunnel_stages.csv")));
+  EXPECT_TRUE(std::filesystem::exists(d.file("out/tunnel_seed1_removed.vtk")));
+}
+
+TEST(ExperimentCli, BadSettingsGetOneErrorLineBeforeAnythingRuns) {
+  testshapes::TempDir d;
+  const std::string lib = library(d), props = d.write("props.json", kProps);
+  const std::string base = " --library '" + lib + "' --props '" + props + "'";
+  auto err = [&](const std::string& args) {
+    const auto r = testshapes::run_rockclump("experiment " + args + base);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    return r.err;
+  };
+  EXPECT_EQ(err("tunnel --set bed"),
+            "error: --set bed: expected KEY=VALUE (e.g. --set bed=layered)\n");
+  EXPECT_EQ(err("tunnel --set bed=gravel"),
+            "error: --set bed=gravel: unknown bed 'gravel' (one of real, scaled, layered, "
+            "annular)\n");
+  EXPECT_EQ(err("fill --set bed=layered"),
+            "error: --set bed=layered: unknown key 'bed' (check the spelling; see "
+            "docs/experiments.md)\n");
+  EXPECT_EQ(err("tunnel --set diameter_mm=wide"),
+            "error: --set diameter_mm=wide: must be a number (e.g. 0.5)\n");
+}
+
 TEST(SweepCli, AGridOfWallFrictionsGivesATableAndAPlot) {
   testshapes::TempDir d;
   const std::string lib = library(d), props = d.write("props.json", kProps);

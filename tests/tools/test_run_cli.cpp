@@ -70,8 +70,9 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithEveryImageAndTheNumbersOfItsJsonOu
   size_t images = 0;
   for (size_t at = html.find("<img "); at != std::string::npos; at = html.find("<img ", at + 1))
     ++images;
-  EXPECT_GE(images, 10u) << "plots (volume error, sweeps, compression, hopper), four clump "
-                            "pictures and two snapshots";
+  EXPECT_GE(images, 12u) << "plots (volume error, sweeps, compression, hopper), four clump "
+                            "pictures, two snapshots and two tunnels seen along their axis";
+  EXPECT_NE(html.find("<table id='tunnels'>"), std::string::npos);
   std::smatch m;
   ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-images-loaded=\"(\\d+)\"")))
       << dom.substr(0, 2000);
@@ -93,7 +94,9 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithEveryImageAndTheNumbersOfItsJsonOu
     const double want = files[file].at(p).get<double>(), shown = std::stod(text);
     EXPECT_NEAR(shown, want, 6e-4 * std::abs(want) + 1e-12) << file << "#" << pointer;
     ++per_file[file];
+    if (pointer.rfind("/tunnels/", 0) == 0) ++per_file["tunnels"];
   }
+  EXPECT_GE(per_file["tunnels"], 10) << "each tunnel's row of numbers";
   for (const char* f : {"calibration.json", "experiments.json", "diagnosis.json", "pictures.json"})
     EXPECT_GT(per_file[f], 0) << "no number from " << f << " in the page";
   EXPECT_GE(per_file["calibration.json"], 30) << "Tables 2 and 3 of both procedures";
@@ -121,7 +124,7 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithEveryImageAndTheNumbersOfItsJsonOu
   for (const char* f :
        {"table1.csv", "volume_error.csv", "table2_joint.csv", "table3_joint.csv",
         "table2_stepwise.csv", "sweeps.csv", "experiments.csv", "compression_curve.csv",
-        "hopper_mass_time.csv", "diagnosis.csv", "properties.json"})
+        "hopper_mass_time.csv", "tunnels.csv", "diagnosis.csv", "properties.json"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   for (const char* f : {"liggghts_n10/templates.liggghts", "lammps_n10/clumps.lammps",
                         "yade_n10/clumps.py", "pfc3d_n10/clumps.p3dat", "vtk_n10/library.vtm",

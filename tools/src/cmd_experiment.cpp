@@ -33,6 +33,7 @@ Runner add_experiment(CLI::App& app) {
     std::string name, library, props, out;
     int particles = 0, seeds = 1;
     bool json = false;
+    std::vector<std::string> settings;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("experiment", "Run one of the study's lab tests");
@@ -43,6 +44,9 @@ Runner add_experiment(CLI::App& app) {
   c->add_option("--props", a->props, "properties file (docs/experiments.md)")->required();
   c->add_option("--particles", a->particles, "about this many clumps (default: full size)");
   c->add_option("--seeds", a->seeds, "repeats with different insertion seeds (default 1)");
+  c->add_option("--set", a->settings,
+                "an experiment's own setting KEY=VALUE, e.g. tunnel: bed=layered method=tube "
+                "axis=horizontal diameter_mm=15 (docs/experiments.md)");
   c->add_flag("--json", a->json, "print the result as JSON");
   c->add_option("-o,--out", a->out, "folder for curves (CSV), VTK snapshots and the result");
   return [a]() -> int {
@@ -57,6 +61,12 @@ Runner add_experiment(CLI::App& app) {
     o.particles = a->particles;
     o.seeds = a->seeds;
     o.out_dir = a->out;
+    if (!parse_settings(a->settings, o.settings)) return kExitBadInput;
+    try {
+      dem::check_experiment_settings(a->name, o.settings);
+    } catch (const dem::DemError& e) {
+      return print_located_error(e.what(), e.hint()), kExitBadInput;
+    }
     o.progress = [](const std::string& what) { std::fprintf(stderr, "%s\n", what.c_str()); };
     dem::ExperimentResult r;
     try {

@@ -8,7 +8,7 @@
 //   5 calibrate    OUT/calibration.json, properties.json: the study's stepwise procedure, then
 //                  the joint fit (Tables 2 and 3, the sweeps of Fig. 6)
 //   6 experiments  OUT/experiments.json, OUT/experiments/<test>/: the lab tests with the
-//                  calibrated properties (the hopper as the study's validation)
+//                  calibrated properties (the hopper as the study's validation, tunnels)
 //   7 diagnose     OUT/diagnosis.json       what the baseline gets wrong, the cause, the gain
 //   8 report       OUT/report.html (+ csv, png)
 // Orchestration only: every number comes from meshio, shapefit, clumplib and dem.
@@ -24,6 +24,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <variant>
 
 #include "calibration_jobs.h"
 #include "cli_common.h"
@@ -92,6 +93,25 @@ struct Sizes {
   int noise_seeds;           // the diagnosis's noise estimate
 };
 constexpr Sizes kFull{40, 3, 120, 3}, kQuick{20, 1, 30, 2};
+
+// The tunnels the main job makes (horizontal, tube removal).
+struct TunnelCase {
+  std::string bed;
+  double diameter_mm;
+};
+const std::vector<TunnelCase> kFullTunnels{{"real", 15}, {"layered", 15}, {"scaled", 30}},
+    kQuickTunnels{{"scaled", 15}, {"scaled", 30}};
+
+std::string tunnel_label(const TunnelCase& t) {
+  return "tunnel_" + t.bed + "_" + std::to_string(static_cast<int>(t.diameter_mm)) + "mm";
+}
+
+void set_setting(dem::Params& p, const std::string& key, std::variant<std::string, double> x) {
+  dem::ParamValue v;
+  std::visit([&](const auto& value) { v.value = value; }, x);
+  v.where = "rockclump run: --set " + key;
+  p.set(key, v);
+}
 
 std::string sizes_key(const Sizes& s) {
   return " sizes " + std::to_string(s.lab_particles) + "," + std::to_string(s.rounds) + "," +
@@ -324,20 +344,31 @@ Runner add_run(CLI::App& app) {
 
     // 6. experiments, with the calibrated properties
     const fs::path exp_json = out / "experiments.json";
-    const std::string k6 = hex(fnv(lab_key + fingerprint(props_json) + " experiments 1"));
+    const std::string k6 = hex(fnv(lab_key + fingerprint(props_json) + " experiments 2"));
     if (!calibrated) {
       stage_line(6, "experiments", "skipped: no calibrated properties");
     } else if (stamps.fresh("experiments", k6, {exp_json})) {
       stage_line(6, "experiments", "up to date");
     } else {
       stage_line(6, "experiments",
-                 "fill, repose, compression, wall friction and hopper with the calibrated "
-                 "properties (" +
+                 "fill, repose, compression, wall friction, hopper and tunnels with the "
+                 "calibrated properties (" +
                      std::to_string(sizes.experiment_particles) + " clumps per test)");
       const dem::Properties props = dem::to_properties(read_microproperties(props_json.string()));
       std::vector<ExperimentJob> ej;
       for (const char* n : {"fill", "repose", "compression", "wall-friction", "hopper"})
         ej.push_back({n, props, n, (out / "experiments" / n).string(), {}, {}});
+      // Horizontal tunnels by tube removal (sec. 5.1), in beds shortened along the tunnel: the
+      // study's finding (a 15 mm tunnel in the real bed and under a scaled layer) in the full
+      // job; scaled beds, a few dozen clumps each, in the quick one.
+      for (const TunnelCase& tc : a->quick ? kQuickTunnels : kFullTunnels) {
+        const std::string label = tunnel_label(tc);
+        ExperimentJob job{"tunnel", props, label, (out / "experiments" / label).string(), {}, {}};
+        set_setting(job.settings, "bed", tc.bed);
+        set_setting(job.settings, "method", std::string("tube"));
+        set_setting(job.settings, "diameter_mm", tc.diameter_mm);
+        ej.push_back(job);
+      }
       run_experiment_jobs(ej, lib, sizes.experiment_particles, 1, jobs);
       nlohmann::json j = {{"particles", sizes.experiment_particles},
                           {"properties", nlohmann::json::parse(std::ifstream(props_json))}};
@@ -349,9 +380,24 @@ Runner add_run(CLI::App& app) {
           ok = false;
           continue;
         }
-        j["results"][job.experiment] = result_json(job.result);
+        const bool tunnel = job.experiment == "tunnel";
+        const std::string key = tunnel ? job.label : job.experiment;
+        (tunnel ? j["tunnels"][key] : j["results"][key]) = result_json(job.result);
         for (const auto& c : job.result.curves)
-          j["curves"][job.experiment + "." + c.name] = {{"columns", c.columns}, {"rows", c.rows}};
+          j["curves"][key + "." + c.name] = {{"columns", c.columns}, {"rows", c.rows}};
+      }
+      // Each tunnel after its tube was withdrawn, seen along its axis: what shows white is
+      // what one sees through it.
+      for (const TunnelCase& tc : a->quick ? kQuickTunnels : kFullTunnels) {
+        const std::string label = tunnel_label(tc);
+        if (!j.contains("tunnels") || !j["tunnels"].contains(label)) continue;
+        const std::string e =
+            render_snapshot_picture(out / "experiments" / label / "tunnel_seed1_removed.vtk",
+                                    out / "pictures", label, Eigen::Vector3d::UnitX());
+        if (e.empty())
+          j["tunnel_pictures"][label] = "pictures/" + label + ".png";
+        else
+          std::cerr << "error: " << e << "\n", ok = false;
       }
       // The final state of the pile and of the hopper, as pictures.
       // The pile, and the hopper after the smallest opening (where material stays behind).

@@ -89,13 +89,15 @@ std::string text_of(const nlohmann::json& v) {
 Runner add_sweep(CLI::App& app) {
   struct Args {
     std::string experiment, library, props, out;
-    std::vector<std::string> vary;
+    std::vector<std::string> vary, settings;
     int particles = 0, seeds = 1, jobs = 0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("sweep", "Run one experiment over a grid of properties");
-  c->add_option("experiment", a->experiment, "fill, repose, compression, wall-friction, hopper")
+  c->add_option("experiment", a->experiment,
+                "fill, repose, compression, wall-friction, hopper, roll-off, tunnel")
       ->required();
+  c->add_option("--set", a->settings, "the experiment's own setting KEY=VALUE (repeatable)");
   c->add_option("--library", a->library, "clump library")->required();
   c->add_option("--props", a->props, "properties file: the values not varied")->required();
   c->add_option("--vary", a->vary, "KEY=FROM:TO:COUNT or KEY=A,B,C (repeatable)")->required();
@@ -110,6 +112,13 @@ Runner add_sweep(CLI::App& app) {
       std::string why;
       if (!parse_vary(v, ax, why)) return print_error("--vary", "'" + v + "': " + why, ""), 2;
       axes.push_back(ax);
+    }
+    dem::Params settings("--set");
+    if (!parse_settings(a->settings, settings)) return kExitBadInput;
+    try {
+      dem::check_experiment_settings(a->experiment, settings);
+    } catch (const dem::DemError& e) {
+      return print_located_error(e.what(), e.hint()), kExitBadInput;
     }
     nlohmann::json base;
     try {
@@ -140,6 +149,7 @@ Runner add_sweep(CLI::App& app) {
       }
       jobs[i].experiment = a->experiment;
       jobs[i].label = label;
+      jobs[i].settings = settings;
       try {
         jobs[i].props = dem::read_properties(json_to_params(j, a->props + " [" + label + "]"));
       } catch (const dem::DemError& e) {

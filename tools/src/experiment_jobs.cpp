@@ -4,9 +4,11 @@
 #include <tbb/parallel_for.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 
+#include "cli_common.h"
 #include "dem/dem_error.h"
 
 namespace rockclump_cli {
@@ -35,6 +37,7 @@ void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Libra
     o.particles = particles;
     o.seeds = seeds;
     o.out_dir = jobs[i].out_dir;
+    o.settings = jobs[i].settings;
     try {
       jobs[i].result = dem::run_experiment(jobs[i].experiment, lib, jobs[i].props, o);
     } catch (const dem::DemError& e) {
@@ -43,6 +46,29 @@ void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Libra
     std::lock_guard<std::mutex> lock(io);
     std::fprintf(stderr, "[%zu/%zu] %s\n", ++done, jobs.size(), jobs[i].label.c_str());
   });
+}
+
+// KEY=VALUE settings into a parameter dictionary: a value that reads as a number is one, else
+// a name. Prints the error and returns false for one without '='.
+bool parse_settings(const std::vector<std::string>& items, dem::Params& out) {
+  for (const std::string& item : items) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      print_error("--set " + item, "expected KEY=VALUE", "e.g. --set bed=layered");
+      return false;
+    }
+    dem::ParamValue v;
+    v.where = "--set " + item;
+    const std::string value = item.substr(eq + 1);
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (!value.empty() && end == value.c_str() + value.size())
+      v.value = x;
+    else
+      v.value = value;
+    out.set(item.substr(0, eq), v);
+  }
+  return true;
 }
 
 }  // namespace rockclump_cli

@@ -16,7 +16,8 @@ struct ExperimentJob {
   std::string label;    // for the progress line
   std::string out_dir;  // curves and VTK snapshots (empty: none written)
   dem::ExperimentResult result;
-  std::string error;  // empty when it ran
+  std::string error;              // empty when it ran
+  dem::Params settings{"--set"};  // the experiment's own settings (the tunnel's bed, ...)
 };
 
 // Runs every job in parallel (at most `parallel` at once; 0: all cores), each with the given
@@ -24,6 +25,10 @@ struct ExperimentJob {
 // error; the others go on.
 // One experiment's result as JSON: its scalars by name, clumps, simulated and wall seconds.
 nlohmann::json result_json(const dem::ExperimentResult& r);
+
+// KEY=VALUE settings (--set) into a parameter dictionary: a value that reads as a number is
+// one, else a name. Prints the error and returns false for an item without '='.
+bool parse_settings(const std::vector<std::string>& items, dem::Params& out);
 
 void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Library& lib,
                          int particles, int seeds, int parallel);

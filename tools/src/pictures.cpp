@@ -101,13 +101,13 @@ bool read_snapshot(const fs::path& file, std::vector<clumplib::SnapshotSphere>& 
 }  // namespace
 
 std::string render_snapshot_picture(const fs::path& last, const fs::path& dir,
-                                    const std::string& stem) {
+                                    const std::string& stem, const Eigen::Vector3d& view) {
   if (!fs::exists(last)) return last.string() + ": no such snapshot";
   std::vector<clumplib::SnapshotSphere> spheres;
   if (!read_snapshot(last, spheres) || spheres.empty())
     return last.string() + ": not a snapshot rockclump wrote";
   const clumplib::PictureSize size{900, 600};
-  return render_povray(dir, stem, clumplib::povray_snapshot_scene(spheres, {}, size), size);
+  return render_povray(dir, stem, clumplib::povray_snapshot_scene(spheres, {}, size, view), size);
 }
 
 }  // namespace rockclump_cli

@@ -30,6 +30,7 @@ std::vector<ClumpPicture> render_clump_pictures(const clumplib::Library& lib,
 // Renders a VTK snapshot (dem's legacy POLYDATA: sphere centres, radius_m, body) as
 // dir/<stem>.png. Returns an empty string on success, else what went wrong.
 std::string render_snapshot_picture(const std::filesystem::path& snapshot,
-                                    const std::filesystem::path& dir, const std::string& stem);
+                                    const std::filesystem::path& dir, const std::string& stem,
+                                    const Eigen::Vector3d& view = Eigen::Vector3d(0.3, 1, -0.45));
 
 }  // namespace rockclump_cli

@@ -332,6 +332,53 @@ std::string experiments_section(const fs::path& out, const nlohmann::json& ex,
   return h.str();
 }
 
+// The packed-bed tunnels (sec. 5.1): one row per tunnel, and each seen along its axis.
+std::string tunnels_section(const fs::path& out, const nlohmann::json& ex) {
+  std::ostringstream h;
+  if (ex.is_null() || !ex.contains("tunnels")) return "";
+  h << "<h3>Packed beds with tunnels (tube removal)</h3>\n<p>A horizontal tube 100 mm above "
+       "the floor, the bed poured around it, the tube pulled out at 0.5 m/s. The free fraction "
+       "is the part of the tube's cross-section one sees through along the tunnel (full from "
+       "0.9, zero below 0.1); collapsed clumps reached into the tunnel and are then removed, "
+       "as in the lab, before the tunnel is judged again (docs/experiments.md). The beds are "
+       "shortened along the tunnel, so they are easier to see through than the study's; the "
+       "study found the real bed mostly at zero visibility and every 15 mm tunnel under a "
+       "scaled layer fully visible, over five beds each. One bed each here.</p>\n"
+       "<table id='tunnels'><tr><th>tunnel</th><th>bed length (m)</th><th>with the tube</th>"
+       "<th>free fraction</th><th>visibility</th><th>collapsed clumps</th><th>after clearing</th>"
+       "</tr>\n";
+  static const char* kClass[] = {"zero", "partial", "full"};
+  std::vector<std::vector<std::string>> rows;
+  for (auto t = ex["tunnels"].begin(); t != ex["tunnels"].end(); ++t) {
+    const std::string p = "/tunnels/" + t.key() + "/";
+    const int cls = static_cast<int>(t.value().value("visibility", 0.0));
+    h << "<tr><td>" << esc(t.key()) << "</td>" << cell(ex, "experiments.json", p + "box_length_m")
+      << cell(ex, "experiments.json", p + "free_fraction_with_tube")
+      << cell(ex, "experiments.json", p + "free_fraction") << "<td>" << kClass[cls % 3] << "</td>"
+      << cell(ex, "experiments.json", p + "collapsed_clumps")
+      << cell(ex, "experiments.json", p + "free_fraction_cleared") << "</tr>\n";
+    auto value = [&](const char* k) {
+      return t.value().contains(k) ? num_or_empty(t.value().at(k)) : std::string();
+    };
+    rows.push_back({t.key(), value("box_length_m"), value("free_fraction"), kClass[cls % 3],
+                    value("collapsed_clumps"), value("free_fraction_cleared")});
+  }
+  h << "</table>\n";
+  write_csv(out / "tunnels.csv",
+            {"tunnel", "bed_length_m", "free_fraction", "visibility", "collapsed_clumps",
+             "free_fraction_cleared"},
+            rows);
+  if (ex.contains("tunnel_pictures")) {
+    h << "<div class='row'>";
+    for (auto p = ex["tunnel_pictures"].begin(); p != ex["tunnel_pictures"].end(); ++p)
+      h << "<figure>" << img_tag(out / p.value().get<std::string>(), p.key() + " along its axis")
+        << "<figcaption>" << esc(p.key()) << ": seen along the tunnel after the tube was "
+        << "withdrawn</figcaption></figure>";
+    h << "</div>\n";
+  }
+  return h.str();
+}
+
 std::string diagnosis_section(const fs::path& out, const nlohmann::json& dg) {
   std::ostringstream h;
   h << "<h2>Diagnosis: what the calibrated model gets wrong, and why</h2>\n";
@@ -578,11 +625,8 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
       << calibration_tables(out, cal, "stepwise") << calibration_tables(out, cal, "joint")
       << sweeps_plot(out, cal, measured);
   }
-  h << experiments_section(out, ex, measured);
+  h << experiments_section(out, ex, measured) << tunnels_section(out, ex);
   h << diagnosis_section(out, dg);
-  h << "<h2 class='notyet'>Not yet in this version</h2>\n<p class='notyet'>The packed-bed tunnel "
-       "tests (tube removal and excavation) are not built yet, so the report has no tunnel "
-       "snapshots.</p>\n";
   // The page checks its own pictures once loaded: a browser test reads these attributes.
   h << "<script>window.addEventListener('load',function(){var ok=0,bad=0;"
        "document.querySelectorAll('img').forEach(function(i){(i.complete&&i.naturalWidth>0)?ok++:"

@@ -33,11 +33,13 @@ struct SnapshotSphere {
   int body = 0;
 };
 
-// Inputs: spheres; wall triangles (world frame, m; drawn translucent); the image size.
-// Output: a scene seen obliquely from the front (-y) and above, framing every sphere, with a
-// floor; each body in one colour of a palette.
+// Inputs: spheres; wall triangles (world frame, m; drawn translucent); the image size; the
+// viewing direction (default: obliquely from the front (-y) and above; along an axis, e.g.
+// +x, the orthographic view shows what can be seen through the bed, as through a tunnel).
+// Output: a scene framing every sphere, with a floor; each body in one colour of a palette.
 std::string povray_snapshot_scene(const std::vector<SnapshotSphere>& spheres,
                                   const std::vector<std::array<Eigen::Vector3d, 3>>& walls_m,
-                                  const PictureSize& size);
+                                  const PictureSize& size,
+                                  const Eigen::Vector3d& view = Eigen::Vector3d(0.3, 1, -0.45));
 
 }  // namespace clumplib
