@@ -151,7 +151,9 @@ double World::critical_time_step_s() const {
   double dt = INFINITY;
   double rmin = INFINITY;
   for (double r : radius_) rmin = std::min(rmin, r);
-  if (!std::isfinite(rmin)) return 0;
+  // No spheres yet (a pour whose first wave found no room): nothing limits the step. (A zero
+  // here made the step zero, and run_until never ended.)
+  if (!std::isfinite(rmin)) return INFINITY;
   // The stiffest contact a sphere meets: at an overlap of 1 % of the smallest radius.
   const double k = law_.stiffness_estimate_N_m(rmin / 2, 0.01 * rmin);
   if (!(k > 0)) return INFINITY;

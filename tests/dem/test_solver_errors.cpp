@@ -114,3 +114,15 @@ TEST(SolverErrors, WorkOfAMovingWallIsNotABlowUp) {
   EXPECT_NO_THROW(w.run_until(0.2));
   EXPECT_GT(w.bodies()[0].v.z(), 0.4);
 }
+
+// A pour whose first wave finds no room runs a world with walls and no bodies yet: its time
+// must still advance (a zero step once made run_until wait forever).
+TEST(SolverErrors, AWorldWithoutBodiesStillAdvancesInTime) {
+  dem::World w(
+      dem::ContactLaw::from_params(testdem::contact({{"normal", "linear"}, {"kn_N_m", 1e5}})),
+      testdem::settings(0));
+  w.add_wall(testdem::floor_plane());
+  w.run_until(0.01);
+  EXPECT_NEAR(w.time_s(), 0.01, w.dt_s());
+  EXPECT_GT(w.dt_s(), 0);
+}
