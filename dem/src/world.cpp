@@ -415,6 +415,7 @@ void World::compute_forces() {
     }
   }
   for (Wall& w : walls_) w.force_N.setZero();
+  wall_elastic_J_ = 0;
   omega_.resize(bodies_.size());
   kin_.resize(bodies_.size());
   for (size_t i = 0; i < bodies_.size(); ++i) {  // one pass over the bodies
@@ -626,6 +627,8 @@ void World::add_wall_contacts() {
         B.force += res.force_N;
         B.torque += (h.point - B.x).cross(res.force_N) + res.torque_Nm;
         w.force_N -= res.force_N;
+        if (steps_ % 64 == 0)
+          wall_elastic_J_ += spring_energy_J(res.force_N, h.normal, h.overlap, r);
         work_in_J_ += res.force_N.dot(wall_point_velocity(w, h.point)) * dt_;
       }
     }
@@ -713,8 +716,33 @@ double World::potential_energy_J() const {
   return e;
 }
 
+double World::spring_energy_J(const Eigen::Vector3d& f, const Eigen::Vector3d& normal,
+                              double overlap_m, double radius_eff_m) const {
+  // The least the springs hold, so that a contact being loaded never looks like energy out of
+  // nowhere: normal, the work of F dd, 2/5 F overlap (Hertz; a linear spring holds 1/2 F
+  // overlap); shear, 4/5 of Ft^2 / 2 k at the contact's stiffness.
+  const double fn = std::abs(f.dot(normal)), ft2 = std::max(f.squaredNorm() - fn * fn, 0.0);
+  const double k = law_.stiffness_estimate_N_m(radius_eff_m, overlap_m);
+  return 0.4 * fn * overlap_m + (k > 0 ? 0.4 * ft2 / k : 0.0);
+}
+
+double World::elastic_energy_J() const {
+  double e = wall_elastic_J_;
+  for (size_t n = 0; n < pairs_.size() && n < pair_force_.size(); ++n) {
+    const Pair& p = pairs_[n];
+    if (!p.touching || !pair_force_[n].active) continue;
+    const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
+    const double dist = d.norm(), ri = radius_[p.i], rj = radius_[p.j];
+    if (!(dist > 0) || dist >= ri + rj) continue;
+    e += spring_energy_J(pair_force_[n].force, d / dist, ri + rj - dist, ri * rj / (ri + rj));
+  }
+  return e;
+}
+
 void World::check_energy() {
-  const double ke = kinetic_energy_J(), pe = potential_energy_J();
+  // The contacts' springs count with gravity's potential: a bed unloaded (a clump removed, a
+  // tube withdrawn) gives back what they held as motion.
+  const double ke = kinetic_energy_J(), pe = potential_energy_J() + elastic_energy_J();
   // A wall that appears can push bodies without a velocity of its own: start the budget again.
   int present = 0;
   for (const Wall& w : walls_) present += time_ >= w.start_s && time_ < w.end_s;
@@ -743,7 +771,7 @@ void World::check_energy() {
     std::ostringstream m;
     m << "energy blow-up at t = " << time_ << " s: kinetic energy " << ke
       << " J, more than twice the " << std::max(available, 0.0)
-      << " J the start, gravity and moving walls can have given";
+      << " J the start, gravity, the contacts' springs and moving walls can have given";
     throw DemError(m.str(),
                    "a numerical instability: reduce time_step_s (rotation of bodies with small "
                    "inertia is the usual cause) or check the contact parameters");
