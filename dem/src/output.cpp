@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,6 +54,34 @@ void write_vtk(const std::string& path, const World& w, const std::string& title
   for (size_t k : ks) s << w.sphere_radius(k) << "\n";
   s << "SCALARS body int 1\nLOOKUP_TABLE default\n";
   for (size_t k : ks) s << w.sphere_body(k) << "\n";
+  clumplib::atomic_write(path, s.str());
+}
+
+void write_walls_vtk(const std::string& path, const World& w, const std::string& title) {
+  std::vector<std::array<Eigen::Vector3d, 3>> tris;
+  const double t = w.time_s();
+  for (const Wall& wall : w.walls()) {
+    if (wall.kind != Wall::Kind::triangles || t < wall.start_s || t >= wall.end_s) continue;
+    // x(t) = R (x0 - c) + c + v t, as the world moves it.
+    const double ang = wall.motion.angular_velocity_rad_s.norm() * t;
+    const Eigen::Matrix3d R =
+        ang > 0 ? Eigen::AngleAxisd(ang, wall.motion.angular_velocity_rad_s.normalized())
+                      .toRotationMatrix()
+                : Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d c = wall.motion.centre_m, v = wall.motion.velocity_m_s;
+    for (const auto& tr : wall.triangles)
+      tris.push_back(
+          {R * (tr[0] - c) + c + v * t, R * (tr[1] - c) + c + v * t, R * (tr[2] - c) + c + v * t});
+  }
+  std::ostringstream s;
+  s.precision(9);
+  s << "# vtk DataFile Version 3.0\nrockclump " << title << " walls t=" << t
+    << "\nASCII\nDATASET POLYDATA\nPOINTS " << 3 * tris.size() << " double\n";
+  for (const auto& tr : tris)
+    for (const auto& p : tr) s << p.x() << " " << p.y() << " " << p.z() << "\n";
+  s << "POLYGONS " << tris.size() << " " << 4 * tris.size() << "\n";
+  for (size_t i = 0; i < tris.size(); ++i)
+    s << "3 " << 3 * i << " " << 3 * i + 1 << " " << 3 * i + 2 << "\n";
   clumplib::atomic_write(path, s.str());
 }
 

@@ -10,4 +10,8 @@ namespace dem {
 // Inputs: path, world, a title line; active_only leaves out the spheres of removed bodies.
 void write_vtk(const std::string& path, const World& w, const std::string& title, bool active_only);
 
+// The triangle walls present now, in their current pose, as a legacy VTK polydata file of
+// triangles (planes and cylinders are left out), written atomically.
+void write_walls_vtk(const std::string& path, const World& w, const std::string& title);
+
 }  // namespace dem

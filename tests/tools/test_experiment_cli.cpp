@@ -61,6 +61,10 @@ TEST(ExperimentCli, ATunnelInAScaledBedWritesItsStagesAndSnapshots) {
   EXPECT_GT(j["free_fraction_with_tube"].get<double>(), 0.99);
   EXPECT_TRUE(std::filesystem::exists(d.file("out/tunnel_stages.csv")));
   EXPECT_TRUE(std::filesystem::exists(d.file("out/tunnel_seed1_removed.vtk")));
+  // Beside each snapshot its triangle walls: the box's floor and four sides, two triangles each
+  // (the tube, a cylinder, is not a triangle wall).
+  const std::string walls = testshapes::slurp(d.file("out/tunnel_seed1_removed_walls.vtk"));
+  EXPECT_NE(walls.find("POLYGONS 10 40\n"), std::string::npos) << walls.substr(0, 300);
 }
 
 TEST(ExperimentCli, BadSettingsGetOneErrorLineBeforeAnythingRuns) {

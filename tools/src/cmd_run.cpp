@@ -393,7 +393,8 @@ Runner add_run(CLI::App& app) {
         if (!j.contains("tunnels") || !j["tunnels"].contains(label)) continue;
         const std::string e =
             render_snapshot_picture(out / "experiments" / label / "tunnel_seed1_removed.vtk",
-                                    out / "pictures", label, Eigen::Vector3d::UnitX());
+                                    out / "pictures", label, Eigen::Vector3d::UnitX(),
+                                    false);  // the box's end walls would veil the tunnel
         if (e.empty())
           j["tunnel_pictures"][label] = "pictures/" + label + ".png";
         else

@@ -1,6 +1,7 @@
 #include "pictures.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -98,16 +99,44 @@ bool read_snapshot(const fs::path& file, std::vector<clumplib::SnapshotSphere>& 
   return true;
 }
 
+// The walls beside a snapshot (NAME_walls.vtk: points, then POLYGONS of three); false when the
+// file is not of that form.
+bool read_walls(const fs::path& file, std::vector<std::array<Eigen::Vector3d, 3>>& out) {
+  std::ifstream in(file);
+  std::string word;
+  size_t n = 0, tris = 0, ints = 0;
+  while (in >> word && word != "POINTS") {
+  }
+  if (!(in >> n >> word) || n > 10000000) return false;
+  std::vector<Eigen::Vector3d> p(n);
+  for (auto& x : p)
+    if (!(in >> x.x() >> x.y() >> x.z())) return false;
+  if (!(in >> word) || word != "POLYGONS" || !(in >> tris >> ints) || ints != 4 * tris)
+    return n == 0;
+  for (size_t i = 0; i < tris; ++i) {
+    size_t k, a, b, c;
+    if (!(in >> k >> a >> b >> c) || k != 3 || a >= n || b >= n || c >= n) return false;
+    out.push_back({p[a], p[b], p[c]});
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string render_snapshot_picture(const fs::path& last, const fs::path& dir,
-                                    const std::string& stem, const Eigen::Vector3d& view) {
+                                    const std::string& stem, const Eigen::Vector3d& view,
+                                    bool with_walls) {
   if (!fs::exists(last)) return last.string() + ": no such snapshot";
   std::vector<clumplib::SnapshotSphere> spheres;
   if (!read_snapshot(last, spheres) || spheres.empty())
     return last.string() + ": not a snapshot rockclump wrote";
+  std::vector<std::array<Eigen::Vector3d, 3>> walls;
+  const fs::path wall_file = last.parent_path() / (last.stem().string() + "_walls.vtk");
+  if (with_walls && fs::exists(wall_file) && !read_walls(wall_file, walls))
+    return wall_file.string() + ": not a wall snapshot rockclump wrote";
   const clumplib::PictureSize size{900, 600};
-  return render_povray(dir, stem, clumplib::povray_snapshot_scene(spheres, {}, size, view), size);
+  return render_povray(dir, stem, clumplib::povray_snapshot_scene(spheres, walls, size, view),
+                       size);
 }
 
 }  // namespace rockclump_cli

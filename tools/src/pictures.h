@@ -28,9 +28,11 @@ std::vector<ClumpPicture> render_clump_pictures(const clumplib::Library& lib,
                                                 const std::filesystem::path& dir);
 
 // Renders a VTK snapshot (dem's legacy POLYDATA: sphere centres, radius_m, body) as
-// dir/<stem>.png. Returns an empty string on success, else what went wrong.
+// dir/<stem>.png, seen from `view`, with the walls of NAME_walls.vtk beside it (translucent)
+// when with_walls. Returns an empty string on success, else what went wrong.
 std::string render_snapshot_picture(const std::filesystem::path& snapshot,
                                     const std::filesystem::path& dir, const std::string& stem,
-                                    const Eigen::Vector3d& view = Eigen::Vector3d(0.3, 1, -0.45));
+                                    const Eigen::Vector3d& view = Eigen::Vector3d(0.3, 1, -0.45),
+                                    bool with_walls = true);
 
 }  // namespace rockclump_cli

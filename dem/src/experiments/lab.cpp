@@ -227,6 +227,8 @@ void snapshot(const Run& run, const ExperimentOptions& o, const std::string& nam
   if (o.out_dir.empty()) return;
   std::filesystem::create_directories(o.out_dir);
   write_vtk((std::filesystem::path(o.out_dir) / (name + ".vtk")).string(), run.world, name, true);
+  write_walls_vtk((std::filesystem::path(o.out_dir) / (name + "_walls.vtk")).string(), run.world,
+                  name);
 }
 
 double mean(const std::vector<double>& v) {

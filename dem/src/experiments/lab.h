@@ -75,7 +75,8 @@ struct Packing {
 Packing sample_packing(const Run& run, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                        int n = 48);
 
-// Writes a VTK snapshot of the spheres (active clumps only) to out_dir/name.vtk if out_dir is set.
+// Writes a VTK snapshot of the spheres (active clumps only) to out_dir/name.vtk, and of the
+// triangle walls present to out_dir/name_walls.vtk, if out_dir is set.
 void snapshot(const Run& run, const ExperimentOptions& o, const std::string& name);
 
 double mean(const std::vector<double>& v);
