@@ -7,18 +7,8 @@
 # study's words.
 # Usage: bench/bench_experiments.sh [LIBRARY.json] [--particles N]
 set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-exe="$here/build/tools/rockclump"
-[ -x "$exe" ] || { echo "build first: tools/bootstrap build"; exit 2; }
-lib="${1:-}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "${1:-}"
 shift || true
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-if [ -z "$lib" ]; then
-  lib="$work/library.json"
-  "$exe" library build "$here/scans/default" -n 10 -o "$lib" >/dev/null
-fi
-props="$here/scans/study/calibrated_properties.json"
 printf "%-14s %-28s %12s %12s %10s\n" experiment result rockclump study "wall s"
 row() {  # experiment key study_value
   local j="$work/$1.json"

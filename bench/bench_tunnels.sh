@@ -8,17 +8,7 @@
 # Usage: bench/bench_tunnels.sh [LIBRARY.json]   (SEEDS=5 BEDS="real scaled layered"
 #        DIAMETERS="15 30 60" PARTICLES=1 in the environment)
 set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-exe="$here/build/tools/rockclump"
-[ -x "$exe" ] || { echo "build first: tools/bootstrap build"; exit 2; }
-lib="${1:-}"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-if [ -z "$lib" ]; then
-  lib="$work/library.json"
-  "$exe" library build "$here/scans/default" -n 10 -o "$lib" >/dev/null
-fi
-props="$here/scans/study/calibrated_properties.json"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "${1:-}"
 SEEDS="${SEEDS:-5}" BEDS="${BEDS:-real scaled layered}" DIAMETERS="${DIAMETERS:-15 30 60}"
 PARTICLES="${PARTICLES:-1}"
 declare -A study=([real]="mostly zero; some stable once cleared" [scaled]="partial, 1-2 full; zero for 30, 60"

@@ -8,7 +8,8 @@ namespace {
 
 constexpr double kKn = 1e5, kR = 0.0075, kr = 0.01, kRho = 2610;
 
-dem::World world_with_tube(Eigen::Vector3d axis, double axial_max_m = 0.2) {
+// A tube of radius R along `axis` through (0, 0, 0.1) from -0.2 to axial_max_m, and a floor.
+dem::World world_with_tube(Eigen::Vector3d axis, double axial_max_m = 0.2, double R = kR) {
   dem::World w(dem::ContactLaw::from_params(testdem::contact(
                    {{"normal", "linear"}, {"kn_N_m", kKn}, {"damping_ratio", 0.7}})),
                testdem::settings(0));
@@ -18,7 +19,7 @@ dem::World world_with_tube(Eigen::Vector3d axis, double axial_max_m = 0.2) {
   tube.name = "tube";
   tube.point_m = Eigen::Vector3d(0, 0, 0.1);
   tube.normal = axis;
-  tube.radius_m = kR;
+  tube.radius_m = R;
   tube.axial_min_m = -0.2;
   tube.axial_max_m = axial_max_m;
   tube.friction = 0.5;
@@ -42,16 +43,7 @@ TEST(TubeWall, ASphereRestingOnAHorizontalTubeSitsItsWeightOverKnBelowContact) {
 
 TEST(TubeWall, ASphereInsideATubeRestsOnItsInnerSurface) {
   // The tube's axis horizontal along x, the sphere smaller than the tube inside it.
-  dem::World w(dem::ContactLaw::from_params(testdem::contact(
-                   {{"normal", "linear"}, {"kn_N_m", kKn}, {"damping_ratio", 0.7}})),
-               testdem::settings(0));
-  dem::Wall tube;
-  tube.kind = dem::Wall::Kind::cylinder;
-  tube.two_sided = true;
-  tube.point_m = Eigen::Vector3d(0, 0, 0.1);
-  tube.normal = Eigen::Vector3d::UnitX();
-  tube.radius_m = 0.05;
-  w.add_wall(tube);
+  dem::World w = world_with_tube(Eigen::Vector3d::UnitX(), 0.2, 0.05);
   w.add_body(dem::sphere_body({{Eigen::Vector3d::Zero(), kr}}, kRho, Eigen::Vector3d(0, 0, 0.1)));
   w.run_until(0.5);
   const double mg = testdem::sphere_mass(kr, kRho) * 9.81;
