@@ -18,13 +18,13 @@ struct Rng {
   double uniform() { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 };
 
-// Uniform random rotation (Shoemake 1992).
+// Uniform random rotation (Shoemake 1992), unit up to rounding (normalized where it is used, once:
+// a second normalization moves the last bit, and a pour is chaotic enough to show it).
 Eigen::Quaterniond random_rotation(Rng& rng) {
   const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
   return Eigen::Quaterniond(
-             std::sqrt(u1) * std::cos(2 * M_PI * u3), std::sqrt(1 - u1) * std::sin(2 * M_PI * u2),
-             std::sqrt(1 - u1) * std::cos(2 * M_PI * u2), std::sqrt(u1) * std::sin(2 * M_PI * u3))
-      .normalized();
+      std::sqrt(u1) * std::cos(2 * M_PI * u3), std::sqrt(1 - u1) * std::sin(2 * M_PI * u2),
+      std::sqrt(1 - u1) * std::cos(2 * M_PI * u2), std::sqrt(u1) * std::sin(2 * M_PI * u3));
 }
 
 }  // namespace
@@ -98,7 +98,7 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
         world_spheres.clear();
         for (const auto& sp : tc.clump.spheres)
           world_spheres.push_back(
-              {at + q * (k * (sp.centre_m - mm.centre_of_mass_m)), k * sp.radius_m});
+              {at + q.normalized() * (k * (sp.centre_m - mm.centre_of_mass_m)), k * sp.radius_m});
         ok = s.allowed(world_spheres);
       }
     }
