@@ -95,10 +95,11 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
         if (ok && (p.c - at).squaredNorm() < (p.r + rb) * (p.r + rb)) ok = false;
       if (ok && s.allowed) {
         q = random_rotation(rng);
+        const Eigen::Quaterniond unit = q.normalized();
         world_spheres.clear();
         for (const auto& sp : tc.clump.spheres)
           world_spheres.push_back(
-              {at + q.normalized() * (k * (sp.centre_m - mm.centre_of_mass_m)), k * sp.radius_m});
+              {at + unit * (k * (sp.centre_m - mm.centre_of_mass_m)), k * sp.radius_m});
         ok = s.allowed(world_spheres);
       }
     }

@@ -627,8 +627,7 @@ void World::add_wall_contacts() {
         B.force += res.force_N;
         B.torque += (h.point - B.x).cross(res.force_N) + res.torque_Nm;
         w.force_N -= res.force_N;
-        if (steps_ % 64 == 0)
-          wall_elastic_J_ += spring_energy_J(res.force_N, h.normal, h.overlap, r);
+        if (energy_step()) wall_elastic_J_ += spring_energy_J(res.force_N, h.normal, h.overlap, r);
         work_in_J_ += res.force_N.dot(wall_point_velocity(w, h.point)) * dt_;
       }
     }
@@ -705,7 +704,7 @@ void World::step() {
           ((b.force - b.mass_kg * settings_.gravity_m_s2).dot(b.v) + b.torque.dot(b.fixed_omega)) *
           dt_;
   }
-  if (steps_ % 64 == 0) check_energy();
+  if (energy_step()) check_energy();
 }
 
 double World::potential_energy_J() const {

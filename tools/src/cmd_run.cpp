@@ -24,7 +24,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <variant>
 
 #include "calibration_jobs.h"
 #include "cli_common.h"
@@ -97,20 +96,13 @@ constexpr Sizes kFull{40, 3, 120, 3}, kQuick{20, 1, 30, 2};
 // The tunnels the main job makes (horizontal, tube removal).
 struct TunnelCase {
   std::string bed;
-  double diameter_mm;
+  int diameter_mm;
 };
 const std::vector<TunnelCase> kFullTunnels{{"real", 15}, {"layered", 15}, {"scaled", 30}},
     kQuickTunnels{{"scaled", 15}, {"scaled", 30}};
 
 std::string tunnel_label(const TunnelCase& t) {
-  return "tunnel_" + t.bed + "_" + std::to_string(static_cast<int>(t.diameter_mm)) + "mm";
-}
-
-void set_setting(dem::Params& p, const std::string& key, std::variant<std::string, double> x) {
-  dem::ParamValue v;
-  std::visit([&](const auto& value) { v.value = value; }, x);
-  v.where = "rockclump run: --set " + key;
-  p.set(key, v);
+  return "tunnel_" + t.bed + "_" + std::to_string(t.diameter_mm) + "mm";
 }
 
 std::string sizes_key(const Sizes& s) {
@@ -364,9 +356,9 @@ Runner add_run(CLI::App& app) {
       for (const TunnelCase& tc : a->quick ? kQuickTunnels : kFullTunnels) {
         const std::string label = tunnel_label(tc);
         ExperimentJob job{"tunnel", props, label, (out / "experiments" / label).string(), {}, {}};
-        set_setting(job.settings, "bed", tc.bed);
-        set_setting(job.settings, "method", std::string("tube"));
-        set_setting(job.settings, "diameter_mm", tc.diameter_mm);
+        parse_settings(
+            {"bed=" + tc.bed, "method=tube", "diameter_mm=" + std::to_string(tc.diameter_mm)},
+            job.settings);
         ej.push_back(job);
       }
       run_experiment_jobs(ej, lib, sizes.experiment_particles, 1, jobs);

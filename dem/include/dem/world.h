@@ -197,8 +197,10 @@ class World {
   // holds as gravitational potential (contacts are passive). A numerical instability breaks
   // that bound long before it produces NaN.
   double energy_start_J_ = 0, work_in_J_ = 0, energy_floor_J_ = 0;
-  double wall_elastic_J_ = 0;       // the wall contacts' springs, summed on energy-check steps
-  double elastic_energy_J() const;  // on an energy-check step (every 64th)
+  double wall_elastic_J_ = 0;  // the wall contacts' springs, summed on energy-check steps
+  // The energy budget is checked every 64th step; the wall springs are summed on those only.
+  bool energy_step() const { return steps_ % 64 == 0; }
+  double elastic_energy_J() const;  // on an energy-check step
   double spring_energy_J(const Eigen::Vector3d& force, const Eigen::Vector3d& normal,
                          double overlap_m, double radius_eff_m) const;
   bool energy_started_ = false;

@@ -46,10 +46,7 @@ ExperimentResult fill(const clumplib::Library& lib, const Properties& props,
     if (run.world.body_active(run.bodies[i]))
       mass += run.world.bodies()[run.bodies[i]].mass_kg, solid += run.union_volume_m3[i], ++n;
   const double V = L * L * L;
-  double top = 0;
-  for (size_t k = 0; k < run.world.sphere_count(); ++k)
-    if (run.world.body_active(run.world.sphere_body(k)))
-      top = std::max(top, run.world.sphere_position(k).z() + run.world.sphere_radius(k));
+  const double top = surface_height_m(run.world);
   const Packing c = sample_packing(run, Eigen::Vector3d(0.25, 0.25, 0.25) * L,
                                    Eigen::Vector3d(0.75, 0.75, 0.75) * L);
   r.scalars = {{"bulk_density_kg_m3", mass / V},

@@ -169,6 +169,14 @@ void settle(Run& run, double t_max_s, double v_m_s, double z_remove_m) {
   }
 }
 
+double surface_height_m(const World& w) {
+  double top = 0;
+  for (size_t k = 0; k < w.sphere_count(); ++k)
+    if (w.body_active(w.sphere_body(k)))
+      top = std::max(top, w.sphere_position(k).z() + w.sphere_radius(k));
+  return top;
+}
+
 void strike_off(Run& run, double z_m) {
   for (int b : run.bodies)
     if (run.world.body_active(b) && run.world.bodies()[b].x.z() > z_m) run.world.remove_body(b);

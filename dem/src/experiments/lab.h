@@ -63,6 +63,9 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
 void settle(Run& run, double t_max_s, double v_m_s = 0.01,
             double z_remove_m = -std::numeric_limits<double>::infinity());
 
+// The highest sphere top of the active clumps (m; 0 with none).
+double surface_height_m(const World& w);
+
 // Removes the clumps whose centre of mass is above z (levelling the surface).
 void strike_off(Run& run, double z_m);
 

@@ -100,14 +100,6 @@ int active_count(const Run& run) {
   return n;
 }
 
-double bed_top_m(const World& w) {
-  double top = 0;
-  for (size_t k = 0; k < w.sphere_count(); ++k)
-    if (w.body_active(w.sphere_body(k)))
-      top = std::max(top, w.sphere_position(k).z() + w.sphere_radius(k));
-  return top;
-}
-
 // A two-sided tube wall along `axis` through `point`, over [a0, a1] of its axis.
 Wall tube_wall(const std::string& name, const Eigen::Vector3d& point, const Eigen::Vector3d& axis,
                double radius, double a0, double a1, double friction) {
@@ -264,14 +256,14 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     const double annulus = M_PI / 4 * (D_outer * D_outer - d * d);
     layer(kScaled, 0, H, H, annulus, between(R, D_outer / 2));
     layer(1.0, 0, H, H, area - annulus - M_PI / 4 * d * d, between(D_outer / 2, INFINITY));
-    withdraw(run, outer, bed_top_m(w) + 0.02);
+    withdraw(run, outer, surface_height_m(w) + 0.02);
     settle(run, 1.5, 0.02);
     strike_off(run, H);
     settle(run, 0.3, 0.02);
   }
   ExperimentResult r;
   r.scalars.push_back({"bed_clumps", active_count(run)});
-  r.scalars.push_back({"bed_height_m", bed_top_m(w)});
+  r.scalars.push_back({"bed_height_m", surface_height_m(w)});
   snapshot(run, o, "tunnel_seed" + std::to_string(seed) + "_bed");
   Curve curve{
       "stages", {"stage", "width_m", "free_fraction", "visibility", "collapsed_clumps"}, {}};
@@ -287,7 +279,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     sec.vc = horizontal ? kTubeCentre_m : centre.y();
     const double f0 = tunnel_free_fraction(w, sec);
     if (o.progress) o.progress("withdrawing the tube at t = " + std::to_string(w.time_s()) + " s");
-    withdraw(run, tube, horizontal ? Lx + 0.1 : bed_top_m(w) + 0.02);
+    withdraw(run, tube, horizontal ? Lx + 0.1 : surface_height_m(w) + 0.02);
     if (o.progress) o.progress("tube out at t = " + std::to_string(w.time_s()) + " s");
     settle(run, 1.5, 0.02);
     snapshot(run, o, "tunnel_seed" + std::to_string(seed) + "_removed");
