@@ -179,7 +179,7 @@ void write_export(const std::string& dir, const std::vector<ExportedFile>& files
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create the folder: " + ec.message());
+  if (ec) throw WriteError(dir, ec.message(), "check the folder's permissions");
   for (const auto& f : files) atomic_write((fs::path(dir) / f.name).string(), f.bytes);
 }
 

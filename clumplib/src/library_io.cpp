@@ -273,6 +273,8 @@ Library library_from_json(const std::string& text, const std::string& file) {
 void write_library(const std::string& path, const Library& lib) {
   try {
     atomic_write(path, library_to_json(lib));
+  } catch (const WriteError&) {
+    throw;
   } catch (const std::exception& e) {
     throw LibraryError(e.what());
   }

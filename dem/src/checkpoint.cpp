@@ -105,8 +105,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   w.b.append(kEnd, 8);
   try {
     clumplib::atomic_write(path, w.b);
-  } catch (const std::exception& e) {
-    throw DemError(e.what(), "is the disk full or the folder read-only?");
+  } catch (const clumplib::WriteError& e) {
+    throw DemError(e.what(), e.hint());
   }
 }
 

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "cli_common.h"
+#include "clumplib/atomic_write.h"
 #include "clumplib/export_library.h"
 #include "clumplib/library_io.h"
 #include "commands.h"
@@ -62,8 +63,8 @@ int export_library_command(const std::string& file, const std::string& target, i
   }
   try {
     clumplib::write_export(out, files);
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+  } catch (const clumplib::WriteError& e) {
+    print_located_error(e.what(), e.hint());
     return kExitBadInput;
   }
   std::printf("%zu files for %s (%zu templates, %d spheres, mass model %s) -> %s\n", files.size(),
@@ -208,6 +209,9 @@ Runner add_library(CLI::App& app) {
     }
     try {
       clumplib::write_library(a->out, L);
+    } catch (const clumplib::WriteError& e) {
+      print_located_error(e.what(), e.hint());
+      return kExitBadInput;
     } catch (const clumplib::LibraryError& e) {
       std::cerr << "error: " << e.what() << " (the previous library, if any, is intact)\n";
       return kExitBadInput;

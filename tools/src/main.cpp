@@ -5,6 +5,7 @@
 #include <map>
 
 #include "cli_common.h"
+#include "clumplib/atomic_write.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
@@ -39,6 +40,10 @@ int main(int argc, char** argv) {
     if (sub->parsed()) {
       try {
         return run();
+      } catch (const clumplib::WriteError& e) {
+        // A full disk or a read-only folder, wherever it struck: the file, what and a hint.
+        rockclump_cli::print_located_error(e.what(), e.hint());
+        return rockclump_cli::kExitBadInput;
       } catch (const std::exception& e) {
         std::cerr << "error: " << sub->get_name() << ": " << e.what() << "\n";
         return rockclump_cli::kExitBadInput;

@@ -61,8 +61,8 @@ class ExportError : public std::runtime_error {
 std::vector<ExportedFile> export_library(const Library& lib, ExportTarget target,
                                          const ExportOptions& options);
 
-// Writes each file atomically into folder dir (created if missing). Throws std::runtime_error
-// naming the file that could not be written.
+// Writes each file atomically into folder dir (created if missing). Throws WriteError
+// (clumplib/atomic_write.h) naming the folder or file that could not be written.
 void write_export(const std::string& dir, const std::vector<ExportedFile>& files);
 
 }  // namespace clumplib
