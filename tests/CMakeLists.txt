@@ -2,6 +2,12 @@
 # meshio/load_mesh.h, ...). Real scans are read from ../shared/scans, never copied.
 set(ROCKCLUMP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder beside the checkout")
 include(GoogleTest)
+# Seconds per test; the sanitized build runs a few times slower.
+if(ROCKCLUMP_SANITIZE)
+  set(ROCKCLUMP_TEST_TIMEOUT 3000)
+else()
+  set(ROCKCLUMP_TEST_TIMEOUT 1200)
+endif()
 
 function(rockclump_test name)
   add_executable(${name} ${ARGN})
@@ -12,7 +18,7 @@ function(rockclump_test name)
     ROCKCLUMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROCKCLUMP_EXE="$<TARGET_FILE:rockclump>")
   add_dependencies(${name} rockclump)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${ROCKCLUMP_TEST_TIMEOUT})
 endfunction()
 
 rockclump_test(test_meshio
@@ -50,7 +56,8 @@ rockclump_test(test_tools
   tools/test_export_engines.cpp
   tools/test_experiment_cli.cpp
   tools/test_run_cli.cpp
-  tools/test_bad_inputs.cpp)
+  tools/test_bad_inputs.cpp
+  tools/test_write_failures.cpp)
 rockclump_test(test_dem
   dem/test_normal_impact.cpp
   dem/test_sliding_and_rolling.cpp

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -85,6 +86,16 @@ void write_walls_vtk(const std::string& path, const World& w, const std::string&
   clumplib::atomic_write(path, s.str());
 }
 
+namespace {
+
+// The time series could not be written (a full disk): the last checkpoint still holds the run.
+DemError rows_unwritten(const std::string& csv, int err) {
+  return DemError(csv + ": cannot be written: " + std::strerror(err),
+                  "is the disk full? free space and go on with --resume on the last checkpoint");
+}
+
+}  // namespace
+
 RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
   namespace fs = std::filesystem;
   World& w = *sc.world;
@@ -93,7 +104,11 @@ RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
   if (ec)
     throw DemError(o.out_dir + ": cannot create the output folder: " + ec.message(),
                    "check permissions");
-  const std::string csv = (fs::path(o.out_dir) / "bodies.csv").string();
+  // The rows go to bodies.csv.partial while the run is on, renamed bodies.csv when it ends: an
+  // earlier run's bodies.csv stays whole until then, and a run stopped by a full disk keeps
+  // what it wrote for --resume.
+  const std::string csv_done = (fs::path(o.out_dir) / "bodies.csv").string();
+  const std::string csv = csv_done + ".partial";
   const std::string ckpt = (fs::path(o.out_dir) / "checkpoint.bin").string();
   RunSummary sum;
   sum.time_step_s = w.dt_s();
@@ -105,7 +120,9 @@ RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
                      "resume with the scenario it was made from");
     w.load_state(c.state);
     sum.resumed_from_step = c.state.steps;
-    // bodies.csv is cut back to what it held at the checkpoint, then continued.
+    // bodies.csv is cut back to what it held at the checkpoint, then continued (a run that had
+    // ended is continued from its finished file).
+    if (!fs::exists(csv) && fs::exists(csv_done)) fs::rename(csv_done, csv, ec);
     const uintmax_t have = fs::exists(csv) ? fs::file_size(csv) : 0;
     if (have < c.csv_bytes)
       throw DemError(csv + ": shorter than at the checkpoint",
@@ -144,8 +161,9 @@ RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
         write_vtk((fs::path(o.out_dir) / "vtk" / name).string(), w, "spheres", false);
       }
       if (s % ckpt_every == 0 || s == total) {
-        if (std::fflush(f) != 0 || ::fsync(fileno(f)) != 0)
-          throw DemError(csv + ": cannot be written", "is the disk full?");
+        // A write that failed earlier in the buffer leaves the stream's error flag set.
+        if (std::fflush(f) != 0 || std::ferror(f) || ::fsync(fileno(f)) != 0)
+          throw rows_unwritten(csv, errno);
         Checkpoint c;
         c.scenario_fingerprint = o.scenario_fingerprint;
         c.csv_bytes = static_cast<uint64_t>(std::ftell(f));
@@ -158,7 +176,10 @@ RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
     std::fclose(f);
     throw;
   }
-  if (std::fclose(f) != 0) throw DemError(csv + ": cannot be written", "is the disk full?");
+  const bool failed_before = std::ferror(f) != 0;
+  if (std::fclose(f) != 0 || failed_before) throw rows_unwritten(csv, errno);
+  fs::rename(csv, csv_done, ec);
+  if (ec) throw DemError(csv_done + ": cannot be written: " + ec.message(), "check permissions");
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.steps = w.steps();
   sum.steps_this_process = w.steps() - first;
