@@ -4,6 +4,8 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -26,20 +28,36 @@ ShapeDescriptors shape_descriptors(const meshio::Mesh& mesh, const meshio::MassP
     pts.emplace_back(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2));
   CGAL::Surface_mesh<K::Point_3> hull;
   CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
+  // The hull's vertices and faces in a canonical order (vertices sorted by coordinates, each face
+  // starting at its lowest vertex, faces sorted): the hull comes out of CGAL in an order that
+  // depends on memory addresses, and the volume's sum would differ in its last digits from run
+  // to run.
+  using P = std::array<double, 3>;
+  std::vector<std::pair<P, int>> verts;
+  for (auto v : hull.vertices())
+    verts.push_back({{hull.point(v).x(), hull.point(v).y(), hull.point(v).z()},
+                     static_cast<int>(v.idx())});
+  std::sort(verts.begin(), verts.end());
+  std::vector<int> rank(hull.number_of_vertices() + hull.number_of_removed_vertices(), -1);
   meshio::Mesh h;
-  h.V.resize(static_cast<int>(hull.number_of_vertices()), 3);
-  int i = 0;
-  for (auto v : hull.vertices()) {
-    h.V.row(i++) << hull.point(v).x(), hull.point(v).y(), hull.point(v).z();
+  h.V.resize(static_cast<int>(verts.size()), 3);
+  for (size_t i = 0; i < verts.size(); ++i) {
+    rank[verts[i].second] = static_cast<int>(i);
+    h.V.row(static_cast<int>(i)) << verts[i].first[0], verts[i].first[1], verts[i].first[2];
   }
-  h.F.resize(static_cast<int>(hull.number_of_faces()), 3);
-  int f = 0;
+  std::vector<std::array<int, 3>> faces;
   for (auto fc : hull.faces()) {
+    std::array<int, 3> t{};
     int k = 0;
     for (auto v : CGAL::vertices_around_face(hull.halfedge(fc), hull))
-      h.F(f, k++) = static_cast<int>(v.idx());
-    ++f;
+      if (k < 3) t[k++] = rank[v.idx()];
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());  // keeps orientation
+    faces.push_back(t);
   }
+  std::sort(faces.begin(), faces.end());
+  h.F.resize(static_cast<int>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    h.F.row(static_cast<int>(f)) << faces[f][0], faces[f][1], faces[f][2];
   const double vh = meshio::mass_properties(h).volume_m3;
   d.convexity = vh > 0 ? mp.volume_m3 / vh : 1.0;
   d.shape_class = shape_class(d.elongation, d.flatness, t);

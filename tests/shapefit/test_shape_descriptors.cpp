@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+#include <vector>
+
 #include "meshio/mass_properties.h"
 #include "support/shapes.h"
 
@@ -75,4 +80,27 @@ TEST(ShapeDescriptors, ConvexityOfAnLShapedSolidIsItsVolumeOverItsHullVolume) {
   const auto mp = meshio::mass_properties(m);
   ASSERT_NEAR(std::abs(mp.volume_m3), 3.0, 1e-12);
   EXPECT_NEAR(shapefit::shape_descriptors(m, mp).convexity, 3.0 / 3.5, 1e-12);
+}
+
+// The convex hull's volume is a property of the point set: listing the same mesh's vertices and
+// faces in another order gives the same convexity to the last bit (the hull comes out of CGAL in
+// an order that depends on memory addresses, so the volume is summed in a canonical order).
+TEST(ShapeDescriptors, ConvexityDoesNotDependOnTheOrderOfTheMeshVerticesAndFaces) {
+  const meshio::Mesh m = ellipsoid(1, 0.6, 0.45);
+  const meshio::MassProperties mp = meshio::mass_properties(m);
+  std::mt19937 rng(5);
+  std::vector<int> perm(m.V.rows());
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  meshio::Mesh p = m;
+  for (int i = 0; i < m.V.rows(); ++i) p.V.row(perm[i]) = m.V.row(i);
+  std::vector<int> order(m.F.rows());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  for (int f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) p.F(f, k) = perm[m.F(order[f], k)];
+  const double a = shapefit::shape_descriptors(m, mp).convexity,
+               b = shapefit::shape_descriptors(p, mp).convexity;
+  EXPECT_EQ(a, b);
+  EXPECT_NEAR(a, 1.0, 1e-12) << "an ellipsoid's mesh is its own hull";
 }
