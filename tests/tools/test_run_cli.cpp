@@ -1,8 +1,21 @@
 // rockclump run --quick on a handful of scans (one of them broken), end to end: the report opens
 // in headless Chromium, every image in it loads, every number it shows from a JSON output equals
 // that output, the bad scan is reported and the rest go on, a second run skips every stage, and
-// the exports for every engine are written. One test, because the run takes minutes.
+// the exports for every engine are written, and a run killed at random moments resumes to the same
+// outputs. One test, because the run takes minutes.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <random>
+#include <sstream>
+#include <thread>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -23,9 +36,45 @@ std::string chromium(const std::string& profile, const std::string& args) {
          profile + "' " + args;
 }
 
+// What a run computed, by relative path: every JSON output without its wall-clock times (which
+// no two runs share: "seconds" of a fit, "wall_seconds" of a test), every CSV without the rows of
+// those times, and the VTK snapshots and exports as they are. Left out: the renders and plot
+// scripts (pictures and gnuplot files, which hold the output folder's path), the page made from
+// these files, the renderers' logs, the stamps, the kept runs and the test's own screenshot.
+std::map<std::string, std::string> outputs(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    const std::string rel = std::filesystem::relative(e.path(), dir).string();
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || rel.rfind(".stamps", 0) == 0 || rel.rfind(".cache", 0) == 0 ||
+        rel == "screenshot.png" || ext == ".png" || ext == ".gp" || ext == ".pov" ||
+        ext == ".log" || ext == ".html")
+      continue;
+    std::string bytes = testshapes::slurp(e.path().string());
+    if (ext == ".json") {
+      nlohmann::json j = nlohmann::json::parse(bytes);
+      std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& v) {
+        if (v.is_object()) v.erase("wall_seconds"), v.erase("seconds");
+        if (v.is_structured())
+          for (auto& x : v) strip(x);
+      };
+      strip(j);
+      bytes = j.dump();
+    } else if (ext == ".csv") {
+      std::istringstream in(bytes);
+      std::string line, kept;
+      while (std::getline(in, line))
+        if (line.find("wall_seconds") == std::string::npos) kept += line + "\n";
+      bytes = kept;
+    }
+    m[rel] = bytes;
+  }
+  return m;
+}
+
 }  // namespace
 
-TEST(RunCli, QuickRunReportOpensInChromiumWithEveryImageAndTheNumbersOfItsJsonOutputs) {
+TEST(RunCli, QuickRunReportOpensInChromiumWithTheNumbersOfItsJsonAndAKilledRunResumesToThem) {
   testshapes::TempDir d;
   const std::filesystem::path scans = d.path() / "scans";
   std::filesystem::create_directories(scans);
@@ -36,8 +85,10 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithEveryImageAndTheNumbersOfItsJsonOu
   std::filesystem::copy_file(std::string(ROCKCLUMP_SOURCE_DIR) + "/tests/corpus/bad/open_mesh.stl",
                              scans / "open_mesh.stl");
   const std::string out = d.file("out");
+  const auto t0 = std::chrono::steady_clock::now();
   const auto r =
       testshapes::run_rockclump("run '" + scans.string() + "' -o '" + out + "' --quick -j 2");
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.exit_code, 1) << r.err;  // one bad scan, everything else done
   EXPECT_NE(r.err.find("open_mesh.stl: mesh is not closed"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("0 stage failures"), std::string::npos) << r.out << r.err;
@@ -141,4 +192,44 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithEveryImageAndTheNumbersOfItsJsonOu
               std::string::npos)
         << s << "\n"
         << again.err;
+
+  // Killed with SIGKILL (the run and the renderers it started) at three random moments, each
+  // time started again: it resumes, redoing at most what was in flight (finished stages are
+  // skipped; finished lab runs and experiments are kept in OUT/.cache), and ends with the
+  // outputs of the uninterrupted run.
+  const std::string killed = d.file("killed");
+  std::mt19937 rng(11);
+  for (int k = 0; k < 3; ++k) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      setpgid(0, 0);
+      const int null = ::open("/dev/null", O_WRONLY);
+      dup2(null, 1), dup2(null, 2);
+      execl(ROCKCLUMP_EXE, ROCKCLUMP_EXE, "run", scans.c_str(), "-o", killed.c_str(), "--quick",
+            "-j", "2", nullptr);
+      _exit(127);
+    }
+    setpgid(pid, pid);
+    const double at = std::uniform_real_distribution<double>(0.1, 0.35)(rng) * run_s;
+    std::this_thread::sleep_for(std::chrono::duration<double>(at));
+    ::kill(-pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFSIGNALED(status)) break;  // it had finished: what it wrote is compared below
+  }
+  const auto resumed =
+      testshapes::run_rockclump("run '" + scans.string() + "' -o '" + killed + "' --quick -j 2");
+  EXPECT_EQ(resumed.exit_code, 1) << resumed.err;
+  const auto a = outputs(out), b = outputs(killed);
+  EXPECT_GT(a.size(), 100u);
+  for (const auto& [name, bytes] : a) {
+    const auto it = b.find(name);
+    if (it == b.end()) {
+      ADD_FAILURE() << name << " is missing after the resumed run";
+      continue;
+    }
+    EXPECT_TRUE(it->second == bytes) << name << " differs from the uninterrupted run's";
+  }
+  for (const auto& [name, bytes] : b)
+    EXPECT_TRUE(a.count(name)) << name << " is left over in the resumed run's folder";
 }

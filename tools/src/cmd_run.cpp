@@ -42,6 +42,7 @@
 #include "meshio/mesh_error.h"
 #include "pictures.h"
 #include "report.h"
+#include "run_cache.h"
 #include "shapefit/shape_descriptors.h"
 
 namespace rockclump_cli {
@@ -49,11 +50,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string hex(uint64_t v) {
-  char b[20];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
+std::string hex(uint64_t v) { return hex_digits(v); }
 
 // A stage is up to date when its outputs exist and its stamp holds the same input fingerprint.
 struct Stamps {
@@ -72,12 +69,9 @@ struct Stamps {
   }
 };
 
-uint64_t fnv(const std::string& s, uint64_t h = 1469598103934665603ull) {
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
+uint64_t fnv(const std::string& s) { return rockclump_cli::fingerprint(s); }
 
-std::string fingerprint(const fs::path& p) {
+std::string file_key(const fs::path& p) {
   return fs::exists(p) ? hex(file_fingerprint(p.string())) : "-";
 }
 
@@ -266,7 +260,7 @@ Runner add_run(CLI::App& app) {
       stamps.mark("library", k2);
     }
     const clumplib::Library lib = clumplib::read_library(lib_json.string());
-    const std::string lib_key = k2 + fingerprint(lib_json);
+    const std::string lib_key = k2 + file_key(lib_json);
 
     // 3. exports
     const fs::path exports = out / "exports";
@@ -300,13 +294,18 @@ Runner add_run(CLI::App& app) {
 
     // 5. calibrate
     const fs::path cal_json = out / "calibration.json", props_json = out / "properties.json";
-    const std::string lab_key = lib_key + fingerprint(a->measured) + sizes_key(sizes);
+    const std::string lab_key = lib_key + file_key(a->measured) + sizes_key(sizes);
     const std::string k5 = hex(fnv(lab_key + " calibrate 1"));
     dem::CalibrationOptions co;
     co.lab.particles = sizes.lab_particles;
     co.lab.jobs = std::max(1, jobs);
     co.lab.progress = sub_progress;
     co.max_rounds = sizes.rounds;
+    // Every finished lab run is kept: a run killed mid-calibration redoes only the one in flight.
+    // Kept runs belong to this build of the program (another build may compute differently).
+    const fs::path kept = out / ".cache";
+    const std::string build_key = hex(file_fingerprint("/proc/self/exe"));
+    keep_lab_runs(co.lab, kept / "lab", lib_key + " " + build_key);
     bool calibrated = stamps.fresh("calibrate", k5, {cal_json, props_json});
     if (calibrated) {
       stage_line(5, "calibrate", "up to date");
@@ -336,7 +335,7 @@ Runner add_run(CLI::App& app) {
 
     // 6. experiments, with the calibrated properties
     const fs::path exp_json = out / "experiments.json";
-    const std::string k6 = hex(fnv(lab_key + fingerprint(props_json) + " experiments 2"));
+    const std::string k6 = hex(fnv(lab_key + file_key(props_json) + " experiments 2"));
     if (!calibrated) {
       stage_line(6, "experiments", "skipped: no calibrated properties");
     } else if (stamps.fresh("experiments", k6, {exp_json})) {
@@ -361,7 +360,14 @@ Runner add_run(CLI::App& app) {
             job.settings);
         ej.push_back(job);
       }
+      // Experiments finished by an earlier, interrupted run are not made again.
+      const std::string job_key = k6 + " " + build_key + " ";
+      for (auto& job : ej)
+        job.done = recall_experiment(kept / "experiments", job_key + job.label, job.result);
       run_experiment_jobs(ej, lib, sizes.experiment_particles, 1, jobs);
+      for (const auto& job : ej)
+        if (!job.done && job.error.empty())
+          remember_experiment(kept / "experiments", job_key + job.label, job.result);
       nlohmann::json j = {{"particles", sizes.experiment_particles},
                           {"properties", nlohmann::json::parse(std::ifstream(props_json))}};
       bool ok = true;
@@ -413,7 +419,7 @@ Runner add_run(CLI::App& app) {
 
     // 7. diagnose
     const fs::path diag_json = out / "diagnosis.json";
-    const std::string k7 = hex(fnv(lab_key + fingerprint(cal_json) + " diagnose 3"));
+    const std::string k7 = hex(fnv(lab_key + file_key(cal_json) + " diagnose 3"));
     if (stamps.fresh("diagnose", k7, {diag_json})) {
       stage_line(7, "diagnose", "up to date");
     } else {
@@ -458,7 +464,7 @@ Runner add_run(CLI::App& app) {
     std::string k8 = k1 + k2 + k3 + k4 + k5 + k6 + k7;
     for (const auto& p :
          {lib_json, inspect_json, pictures_json_path, cal_json, exp_json, diag_json, run_json})
-      k8 += fingerprint(p);
+      k8 += file_key(p);
     k8 = hex(fnv(k8 + " report 2"));
     if (stamps.fresh("report", k8, {report})) {
       stage_line(8, "report", "up to date");

@@ -33,6 +33,7 @@ void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Libra
   std::mutex io;
   size_t done = 0;
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t i) {
+    if (jobs[i].done) return;
     dem::ExperimentOptions o;
     o.particles = particles;
     o.seeds = seeds;

@@ -18,11 +18,9 @@ struct ExperimentJob {
   dem::ExperimentResult result;
   std::string error;              // empty when it ran
   dem::Params settings{"--set"};  // the experiment's own settings (the tunnel's bed, ...)
+  bool done = false;              // result already known (kept from an earlier run): not run
 };
 
-// Runs every job in parallel (at most `parallel` at once; 0: all cores), each with the given
-// reduced size and seeds, printing "[k/n] label" as each ends. A job that fails keeps its
-// error; the others go on.
 // One experiment's result as JSON: its scalars by name, clumps, simulated and wall seconds.
 nlohmann::json result_json(const dem::ExperimentResult& r);
 
@@ -30,6 +28,9 @@ nlohmann::json result_json(const dem::ExperimentResult& r);
 // one, else a name. Prints the error and returns false for an item without '='.
 bool parse_settings(const std::vector<std::string>& items, dem::Params& out);
 
+// Runs every job not done in parallel (at most `parallel` at once; 0: all cores), each with the
+// given reduced size and seeds, printing "[k/n] label" as each ends. A job that fails keeps its
+// error; the others go on.
 void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Library& lib,
                          int particles, int seeds, int parallel);
 

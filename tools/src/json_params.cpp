@@ -1,5 +1,6 @@
 #include "json_params.h"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -71,12 +72,22 @@ nlohmann::json json_mat(const Eigen::Matrix3d& m) {
   return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
 }
 
+uint64_t fingerprint(const std::string& bytes, uint64_t h) {
+  for (const unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
 uint64_t file_fingerprint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  uint64_t h = 1469598103934665603ull;
-  char c;
-  while (in.get(c)) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  return h;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return fingerprint(s.str());  // an unreadable file reads as empty
+}
+
+std::string hex_digits(uint64_t v) {
+  char b[20];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
 }
 
 }  // namespace rockclump_cli

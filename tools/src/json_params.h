@@ -19,7 +19,10 @@ nlohmann::json read_json_file(const std::string& path);
 nlohmann::json json_vec(const Eigen::Vector3d& v);
 nlohmann::json json_mat(const Eigen::Matrix3d& m);
 
-// FNV-1a of a file's bytes (0 if unreadable).
+// FNV-1a of a file's bytes (0 if unreadable), and of a string (h continues a fingerprint).
 uint64_t file_fingerprint(const std::string& path);
+uint64_t fingerprint(const std::string& bytes, uint64_t h = 1469598103934665603ull);
+// 16 hex digits.
+std::string hex_digits(uint64_t v);
 
 }  // namespace rockclump_cli

@@ -14,12 +14,24 @@
 
 namespace dem {
 
+struct LabResult;
+
 struct LabOptions {
   int particles = 60;  // per experiment (0: full size)
   int seeds = 1;       // insertion seeds seed, seed + 1, ...
   uint64_t seed = 1;
   int jobs = 1;  // experiments run side by side (each on one thread)
   std::function<void(const std::string&)> progress;
+  // Finished lab runs kept beyond the process (the main job keeps them in its output folder, so
+  // that a run killed mid-calibration redoes only the lab run it was in). A lab run is
+  // deterministic in its library, microproperties, keys and these options, so a kept result is
+  // the result. recall fills `out` and returns true when it has the run; remember keeps one.
+  std::function<bool(const Microproperties&, const std::vector<std::string>& keys,
+                     const LabOptions&, LabResult& out)>
+      recall;
+  std::function<void(const Microproperties&, const std::vector<std::string>& keys,
+                     const LabOptions&, const LabResult&)>
+      remember;
 };
 
 struct LabResult {

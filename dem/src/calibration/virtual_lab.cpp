@@ -30,6 +30,8 @@ double uncertainty_floor(const std::string& quantity, double value) {
 
 LabResult run_lab(const clumplib::Library& lib, const Microproperties& m,
                   const std::vector<std::string>& keys, const LabOptions& o) {
+  LabResult out;
+  if (o.recall && o.recall(m, keys, o, out)) return out;
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<std::string> known = measurable_responses();
   std::vector<std::string> experiments;
@@ -53,7 +55,6 @@ LabResult run_lab(const clumplib::Library& lib, const Microproperties& m,
       results[i] = run_experiment(experiments[i], lib, props, eo);
     });
   });
-  LabResult out;
   out.seeds = o.seeds;
   for (const std::string& k : keys) {
     if (k == kMaterialDensity) {
@@ -74,6 +75,7 @@ LabResult run_lab(const clumplib::Library& lib, const Microproperties& m,
     for (const Curve& c : results[i].curves) out.curves.push_back({experiments[i], c});
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.progress) o.progress("lab run in " + std::to_string(out.wall_s) + " s");
+  if (o.remember) o.remember(m, keys, o, out);
   return out;
 }
 
