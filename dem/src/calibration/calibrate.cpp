@@ -1,5 +1,8 @@
 #include "dem/calibrate.h"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -120,16 +123,26 @@ CalibrationResult calibrate_stepwise(const clumplib::Library& lib, const Measure
       const FreeParameter p = free_parameter(name);
       const Response& target = need(d, key);
       const double v = m.get(name);
-      std::vector<double> u, y;
+      // The sweep's three runs are independent and each is one experiment: they run side by
+      // side (each on one thread), and are taken in sweep order.
+      std::vector<LabRun> sweep(3, LabRun{m, {}});
       for (int s = -1; s <= 1; ++s) {
-        double x = p.log_scale ? v * std::pow(p.step, s) : v + s * p.step;
-        x = std::clamp(x, p.lo, p.hi);
-        Microproperties trial = m;
-        trial.set(name, x);
-        const LabResult r = run_lab(lib, trial, {key}, o.lab);
-        c.runs.push_back({trial, r});
-        u.push_back(coordinate(p, trial));
-        y.push_back(transform(key, r.value.at(key)));
+        const double x = p.log_scale ? v * std::pow(p.step, s) : v + s * p.step;
+        sweep[s + 1].micro.set(name, std::clamp(x, p.lo, p.hi));
+      }
+      LabOptions one = o.lab;
+      one.jobs = 1;
+      tbb::task_arena arena(std::max(1, o.lab.jobs));
+      arena.execute([&] {
+        tbb::parallel_for(size_t(0), sweep.size(), [&](size_t i) {
+          sweep[i].lab = run_lab(lib, sweep[i].micro, {key}, one);
+        });
+      });
+      std::vector<double> u, y;
+      for (const LabRun& r : sweep) {
+        c.runs.push_back(r);
+        u.push_back(coordinate(p, r.micro));
+        y.push_back(transform(key, r.lab.value.at(key)));
       }
       // The straight line through the sweep, solved for the measured response.
       double su = 0, sy = 0, suu = 0, suy = 0;
