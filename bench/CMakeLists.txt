@@ -8,3 +8,5 @@ target_compile_definitions(bench_fit PRIVATE ROCKCLUMP_SHARED_DIR="${PROJECT_SOU
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE dem clumplib TBB::tbb)
 target_compile_definitions(bench_dem PRIVATE ROCKCLUMP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+add_executable(soak soak.cpp)
+target_link_libraries(soak PRIVATE dem clumplib TBB::tbb)
