@@ -35,8 +35,8 @@ ShapeDescriptors shape_descriptors(const meshio::Mesh& mesh, const meshio::MassP
   using P = std::array<double, 3>;
   std::vector<std::pair<P, int>> verts;
   for (auto v : hull.vertices())
-    verts.push_back({{hull.point(v).x(), hull.point(v).y(), hull.point(v).z()},
-                     static_cast<int>(v.idx())});
+    verts.push_back(
+        {{hull.point(v).x(), hull.point(v).y(), hull.point(v).z()}, static_cast<int>(v.idx())});
   std::sort(verts.begin(), verts.end());
   std::vector<int> rank(hull.number_of_vertices() + hull.number_of_removed_vertices(), -1);
   meshio::Mesh h;
