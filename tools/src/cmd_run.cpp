@@ -50,8 +50,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string hex(uint64_t v) { return hex_digits(v); }
-
 // A stage is up to date when its outputs exist and its stamp holds the same input fingerprint.
 struct Stamps {
   fs::path dir;
@@ -69,10 +67,8 @@ struct Stamps {
   }
 };
 
-uint64_t fnv(const std::string& s) { return rockclump_cli::fingerprint(s); }
-
 std::string file_key(const fs::path& p) {
-  return fs::exists(p) ? hex(file_fingerprint(p.string())) : "-";
+  return fs::exists(p) ? hex_digits(file_fingerprint(p.string())) : "-";
 }
 
 // The sizes of the lab work. The study's full-size tests hold thousands of clumps and take
@@ -198,7 +194,7 @@ Runner add_run(CLI::App& app) {
     const Stamps stamps{out / ".stamps"};
     const Sizes sizes = a->quick ? kQuick : kFull;
     std::string inputs = a->unit;
-    for (const auto& f : files) inputs += "\n" + f + " " + hex(file_fingerprint(f));
+    for (const auto& f : files) inputs += "\n" + f + " " + hex_digits(file_fingerprint(f));
     const std::vector<int> Ns = {10, 35, 75};
     const int stages = 8;
     auto stage_line = [&](int k, const char* name, const std::string& what) {
@@ -210,7 +206,7 @@ Runner add_run(CLI::App& app) {
 
     // 1. inspect
     const fs::path inspect_json = out / "inspect.json";
-    const std::string k1 = hex(fnv(inputs));
+    const std::string k1 = hex_digits(fingerprint(inputs));
     if (stamps.fresh("inspect", k1, {inspect_json})) {
       stage_line(1, "inspect", "up to date");
       for (const auto& r : nlohmann::json::parse(std::ifstream(inspect_json)))
@@ -246,7 +242,7 @@ Runner add_run(CLI::App& app) {
 
     // 2. library
     const fs::path lib_json = out / "library.json";
-    const std::string k2 = hex(fnv(inputs + "\nN 10,35,75 rho 2610"));
+    const std::string k2 = hex_digits(fingerprint(inputs + "\nN 10,35,75 rho 2610"));
     if (stamps.fresh("library", k2, {lib_json})) {
       stage_line(2, "library", "up to date");
     } else {
@@ -264,7 +260,7 @@ Runner add_run(CLI::App& app) {
 
     // 3. exports
     const fs::path exports = out / "exports";
-    const std::string k3 = hex(fnv(lib_key + " exports 1"));
+    const std::string k3 = hex_digits(fingerprint(lib_key + " exports 1"));
     if (stamps.fresh("exports", k3, {exports})) {
       stage_line(3, "exports", "up to date");
     } else {
@@ -276,7 +272,7 @@ Runner add_run(CLI::App& app) {
 
     // 4. pictures
     const fs::path pictures_json_path = out / "pictures.json";
-    const std::string k4 = hex(fnv(lib_key + " pictures 1"));
+    const std::string k4 = hex_digits(fingerprint(lib_key + " pictures 1"));
     if (stamps.fresh("pictures", k4, {pictures_json_path})) {
       stage_line(4, "pictures", "up to date");
     } else {
@@ -295,7 +291,7 @@ Runner add_run(CLI::App& app) {
     // 5. calibrate
     const fs::path cal_json = out / "calibration.json", props_json = out / "properties.json";
     const std::string lab_key = lib_key + file_key(a->measured) + sizes_key(sizes);
-    const std::string k5 = hex(fnv(lab_key + " calibrate 1"));
+    const std::string k5 = hex_digits(fingerprint(lab_key + " calibrate 1"));
     dem::CalibrationOptions co;
     co.lab.particles = sizes.lab_particles;
     co.lab.jobs = std::max(1, jobs);
@@ -304,7 +300,7 @@ Runner add_run(CLI::App& app) {
     // Every finished lab run is kept: a run killed mid-calibration redoes only the one in flight.
     // Kept runs belong to this build of the program (another build may compute differently).
     const fs::path kept = out / ".cache";
-    const std::string build_key = hex(file_fingerprint("/proc/self/exe"));
+    const std::string build_key = hex_digits(file_fingerprint("/proc/self/exe"));
     keep_lab_runs(co.lab, kept / "lab", lib_key + " " + build_key);
     bool calibrated = stamps.fresh("calibrate", k5, {cal_json, props_json});
     if (calibrated) {
@@ -335,7 +331,8 @@ Runner add_run(CLI::App& app) {
 
     // 6. experiments, with the calibrated properties
     const fs::path exp_json = out / "experiments.json";
-    const std::string k6 = hex(fnv(lab_key + file_key(props_json) + " experiments 2"));
+    const std::string k6 =
+        hex_digits(fingerprint(lab_key + file_key(props_json) + " experiments 2"));
     if (!calibrated) {
       stage_line(6, "experiments", "skipped: no calibrated properties");
     } else if (stamps.fresh("experiments", k6, {exp_json})) {
@@ -419,7 +416,7 @@ Runner add_run(CLI::App& app) {
 
     // 7. diagnose
     const fs::path diag_json = out / "diagnosis.json";
-    const std::string k7 = hex(fnv(lab_key + file_key(cal_json) + " diagnose 3"));
+    const std::string k7 = hex_digits(fingerprint(lab_key + file_key(cal_json) + " diagnose 3"));
     if (stamps.fresh("diagnose", k7, {diag_json})) {
       stage_line(7, "diagnose", "up to date");
     } else {
@@ -465,7 +462,7 @@ Runner add_run(CLI::App& app) {
     for (const auto& p :
          {lib_json, inspect_json, pictures_json_path, cal_json, exp_json, diag_json, run_json})
       k8 += file_key(p);
-    k8 = hex(fnv(k8 + " report 2"));
+    k8 = hex_digits(fingerprint(k8 + " report 2"));
     if (stamps.fresh("report", k8, {report})) {
       stage_line(8, "report", "up to date");
     } else {

@@ -78,10 +78,13 @@ uint64_t fingerprint(const std::string& bytes, uint64_t h) {
 }
 
 uint64_t file_fingerprint(const std::string& path) {
+  // In chunks, so a large scan is not held in memory; an unreadable file reads as empty.
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return fingerprint(s.str());  // an unreadable file reads as empty
+  uint64_t h = fingerprint("");
+  std::string chunk(1 << 16, '\0');
+  while (in.read(&chunk[0], static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0)
+    h = fingerprint(chunk.substr(0, static_cast<size_t>(in.gcount())), h);
+  return h;
 }
 
 std::string hex_digits(uint64_t v) {
