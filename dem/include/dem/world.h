@@ -186,7 +186,7 @@ class World {
   bool wall_list_current(size_t wi) const;
   std::vector<WallList> wall_lists_;
   void build_wall_lists();
-  double time_ = 0, dt_ = 0, skin_ = 0, wall_shift_at_build_ = 0;
+  double time_ = 0, dt_ = 0, skin_ = 0;
   double time_at_build_ = 0;
   int64_t steps_ = 0;
   size_t contacts_this_step_ = 0;

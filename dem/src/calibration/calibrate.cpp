@@ -132,10 +132,12 @@ CalibrationResult calibrate_stepwise(const clumplib::Library& lib, const Measure
       }
       LabOptions one = o.lab;
       one.jobs = 1;
+      // A named copy: a structured binding cannot be captured by a lambda before C++20.
+      const std::string sweep_key = key;
       tbb::task_arena arena(std::max(1, o.lab.jobs));
       arena.execute([&] {
         tbb::parallel_for(size_t(0), sweep.size(), [&](size_t i) {
-          sweep[i].lab = run_lab(lib, sweep[i].micro, {key}, one);
+          sweep[i].lab = run_lab(lib, sweep[i].micro, {sweep_key}, one);
         });
       });
       std::vector<double> u, y;
