@@ -9,6 +9,7 @@ add_library(shapefit STATIC
   src/surface_objective.cpp
   src/init_spheres.cpp
   src/optimise_spheres.cpp
+  src/column_integrals.cpp
   src/clump_metrics.cpp
   src/clump_mass_models.cpp
   src/fit_clump.cpp

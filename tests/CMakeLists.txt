@@ -39,6 +39,7 @@ rockclump_test(test_shapefit
   shapefit/test_surface_objective.cpp
   shapefit/test_fit_clump.cpp
   shapefit/test_clump_mass_models.cpp
+  shapefit/test_column_integrals.cpp
   shapefit/test_real_scan_fits.cpp)
 rockclump_test(test_clumplib
   clumplib/test_sphere_sum_mass.cpp

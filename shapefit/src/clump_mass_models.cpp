@@ -8,23 +8,22 @@ namespace shapefit {
 
 namespace detail {
 
-std::array<clumplib::MassModel, 3> clump_mass_models_with_grid(
+std::array<clumplib::MassModel, 3> clump_mass_models_with_columns(
     const std::vector<clumplib::Sphere>& spheres, const meshio::Mesh& mesh, double rho,
-    double union_volume_m3, const openvdb::FloatGrid& ug) {
+    const ColumnIntegrals& c) {
   std::array<clumplib::MassModel, 3> out;
   out[static_cast<int>(clumplib::MassModelKind::uncorrected)] =
       clumplib::sphere_sum_mass(spheres, rho);
 
-  // Union: integrate the interior voxels, then rescale to the (more accurate) level-set volume.
-  const VoxelMoments vm = interior_moments(ug);
+  // Union: its volume and moments along the columns; inertia about the centre of mass,
+  // I = tr(C) 1 - C with C the covariance integral.
   clumplib::MassModel& u = out[static_cast<int>(clumplib::MassModelKind::union_)];
-  if (vm.volume_m3 > 0) {
-    const Eigen::Vector3d c = vm.first / vm.volume_m3;
-    const Eigen::Matrix3d cov = vm.second - vm.volume_m3 * c * c.transpose();
-    const double scale = union_volume_m3 / vm.volume_m3;
-    u.mass_kg = rho * union_volume_m3;
-    u.centre_of_mass_m = c;
-    u.inertia_kgm2 = rho * scale * (cov.trace() * Eigen::Matrix3d::Identity() - cov);
+  if (c.union_volume_m3 > 0) {
+    const Eigen::Vector3d com = c.union_first_m4 / c.union_volume_m3;
+    const Eigen::Matrix3d cov = c.union_second_m5 - c.union_volume_m3 * com * com.transpose();
+    u.mass_kg = rho * c.union_volume_m3;
+    u.centre_of_mass_m = com;
+    u.inertia_kgm2 = rho * (cov.trace() * Eigen::Matrix3d::Identity() - cov);
   }
 
   const meshio::MassProperties mp = meshio::mass_properties(mesh);
@@ -39,9 +38,9 @@ std::array<clumplib::MassModel, 3> clump_mass_models_with_grid(
 
 std::array<clumplib::MassModel, 3> clump_mass_models(const std::vector<clumplib::Sphere>& spheres,
                                                      const meshio::Mesh& mesh, double rho,
-                                                     double union_volume_m3, double voxel_m) {
-  return detail::clump_mass_models_with_grid(spheres, mesh, rho, union_volume_m3,
-                                             *detail::union_level_set(spheres, voxel_m));
+                                                     double spacing_m) {
+  return detail::clump_mass_models_with_columns(spheres, mesh, rho,
+                                                column_integrals(spheres, mesh, spacing_m));
 }
 
 }  // namespace shapefit

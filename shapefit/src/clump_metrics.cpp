@@ -3,48 +3,44 @@
 #include <cmath>
 
 #include "meshio/mass_properties.h"
+#include "shapefit/column_integrals.h"
 #include "vdb.h"
 
 namespace shapefit {
 
 namespace detail {
 
-clumplib::ClumpMetrics clump_metrics_with_grid(const std::vector<clumplib::Sphere>& spheres,
-                                               const meshio::Mesh& mesh, double rel_tol,
-                                               openvdb::FloatGrid::Ptr* union_grid) {
+clumplib::ClumpMetrics clump_metrics_with_columns(const std::vector<clumplib::Sphere>& spheres,
+                                                  const meshio::Mesh& mesh, double rel_tol,
+                                                  ColumnIntegrals* columns) {
   clumplib::ClumpMetrics m;
   m.mesh_volume_m3 = meshio::mass_properties(mesh).volume_m3;
-  double rmin = INFINITY;
-  for (const auto& s : spheres) {
+  for (const auto& s : spheres)
     m.sphere_volume_sum_m3 += 4.0 / 3.0 * M_PI * std::pow(s.radius_m, 3);
-    rmin = std::min(rmin, s.radius_m);
-  }
   const Eigen::Vector3d lo = mesh.V.colwise().minCoeff().transpose(),
                         hi = mesh.V.colwise().maxCoeff().transpose();
   const double L = (hi - lo).maxCoeff();
-  // Refine the voxel from L/40 until the union volume changes by less than rel_tol; spheres too
-  // small to show at a coarse voxel show as a change at the next. Stop at L/640 (~10^7 voxels).
-  (void)rmin;
-  double h = L / 40;
-  openvdb::FloatGrid::Ptr U = union_level_set(spheres, h);
-  double vu = level_set_volume(*U);
-  while (h > L / 640) {
-    const double h2 = h / 2;
-    auto U2 = union_level_set(spheres, h2);
-    const double vu2 = level_set_volume(*U2);
-    const bool converged = std::abs(vu2 - vu) <= rel_tol * vu2;
-    h = h2;
-    U = U2;
-    vu = vu2;
+  // Halve the column spacing from L/64 until the union volume and the missing + excess volume
+  // each change by less than rel_tol (of the union's and of the mesh's volume); spheres too
+  // small to show at a coarse spacing show as a change at the next. Stop at L/2048.
+  double h = L / 64;
+  ColumnIntegrals c = column_integrals(spheres, mesh, h);
+  while (h > L / 2048) {
+    const ColumnIntegrals c2 = column_integrals(spheres, mesh, h / 2);
+    const bool converged =
+        std::abs(c2.union_volume_m3 - c.union_volume_m3) <= rel_tol * c2.union_volume_m3 &&
+        std::abs(c2.missing_m3 + c2.excess_m3 - c.missing_m3 - c.excess_m3) <=
+            rel_tol * m.mesh_volume_m3;
+    h /= 2;
+    c = c2;
     if (converged) break;
   }
   m.voxel_size_m = h;
-  m.union_volume_m3 = vu;
-  m.overlap_ratio = vu > 0 ? m.sphere_volume_sum_m3 / vu : 0;
-  m.volume_error_pct = 100.0 * (vu - m.mesh_volume_m3) / m.mesh_volume_m3;
-  const auto M = mesh_level_set(mesh, h);
-  m.missing_volume_pct = 100.0 * difference_volume(*M, *U) / m.mesh_volume_m3;
-  m.excess_volume_pct = 100.0 * difference_volume(*U, *M) / m.mesh_volume_m3;
+  m.union_volume_m3 = c.union_volume_m3;
+  m.overlap_ratio = c.union_volume_m3 > 0 ? m.sphere_volume_sum_m3 / c.union_volume_m3 : 0;
+  m.volume_error_pct = 100.0 * (c.union_volume_m3 - m.mesh_volume_m3) / m.mesh_volume_m3;
+  m.missing_volume_pct = 100.0 * c.missing_m3 / m.mesh_volume_m3;
+  m.excess_volume_pct = 100.0 * c.excess_m3 / m.mesh_volume_m3;
 
   double sum2 = 0, dmax = 0;
   for (int p = 0; p < mesh.V.rows(); ++p) {
@@ -57,7 +53,7 @@ clumplib::ClumpMetrics clump_metrics_with_grid(const std::vector<clumplib::Spher
   m.rms_surface_distance_m =
       std::sqrt(sum2 / std::max<double>(1.0, static_cast<double>(mesh.V.rows())));
   m.max_surface_distance_m = dmax;
-  if (union_grid) *union_grid = U;
+  if (columns) *columns = c;
   return m;
 }
 
@@ -65,7 +61,7 @@ clumplib::ClumpMetrics clump_metrics_with_grid(const std::vector<clumplib::Spher
 
 clumplib::ClumpMetrics clump_metrics(const std::vector<clumplib::Sphere>& spheres,
                                      const meshio::Mesh& mesh, double rel_tol) {
-  return detail::clump_metrics_with_grid(spheres, mesh, rel_tol, nullptr);
+  return detail::clump_metrics_with_columns(spheres, mesh, rel_tol, nullptr);
 }
 
 }  // namespace shapefit

@@ -46,11 +46,11 @@ FitReport fit_clump(const meshio::Mesh& scan_mesh, const FitOptions& o) {
   r.clump.spheres = spheres;
   r.clump.rotation = frame.rotation;
   r.clump.translation_m = frame.translation_m;
-  openvdb::FloatGrid::Ptr union_grid;
-  r.clump.metrics = detail::clump_metrics_with_grid(spheres, body, o.volume_rel_tol, &union_grid);
+  ColumnIntegrals columns;
+  r.clump.metrics = detail::clump_metrics_with_columns(spheres, body, o.volume_rel_tol, &columns);
   r.seconds_metrics = lap();
-  r.clump.mass_models = detail::clump_mass_models_with_grid(
-      spheres, body, o.density_kg_m3, r.clump.metrics.union_volume_m3, *union_grid);
+  r.clump.mass_models =
+      detail::clump_mass_models_with_columns(spheres, body, o.density_kg_m3, columns);
   r.seconds_mass = lap();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

@@ -8,6 +8,7 @@
 
 #include "clumplib/Clump.h"
 #include "meshio/Mesh.h"
+#include "shapefit/column_integrals.h"
 
 namespace shapefit::detail {
 
@@ -43,15 +44,15 @@ struct VoxelMoments {
 };
 VoxelMoments interior_moments(const openvdb::FloatGrid& grid);
 
-// clump_metrics, also handing back the union's level set at the final voxel (for the union mass
-// model, so it is not rasterised twice).
-clumplib::ClumpMetrics clump_metrics_with_grid(const std::vector<clumplib::Sphere>& spheres,
-                                               const meshio::Mesh& mesh, double rel_tol,
-                                               openvdb::FloatGrid::Ptr* union_grid);
+// clump_metrics, also handing back the column integrals at the final spacing (for the union mass
+// model, so they are not integrated twice).
+clumplib::ClumpMetrics clump_metrics_with_columns(const std::vector<clumplib::Sphere>& spheres,
+                                                  const meshio::Mesh& mesh, double rel_tol,
+                                                  ColumnIntegrals* columns);
 
-// clump_mass_models with the union's level set given.
-std::array<clumplib::MassModel, 3> clump_mass_models_with_grid(
+// clump_mass_models with the union's column integrals given.
+std::array<clumplib::MassModel, 3> clump_mass_models_with_columns(
     const std::vector<clumplib::Sphere>& spheres, const meshio::Mesh& mesh, double density_kg_m3,
-    double union_volume_m3, const openvdb::FloatGrid& u);
+    const ColumnIntegrals& columns);
 
 }  // namespace shapefit::detail

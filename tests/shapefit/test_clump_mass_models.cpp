@@ -41,8 +41,7 @@ TEST(ClumpMassModels, TwoSphereClumpMatchesHandComputedValuesForAllThreeModels) 
                                             {Eigen::Vector3d(d / 2, 0, 0), r}};
   const meshio::Mesh mesh = shapefit::union_mesh(sp, r / 50);
   const auto metrics = shapefit::clump_metrics(sp, mesh);
-  const auto mm =
-      shapefit::clump_mass_models(sp, mesh, rho, metrics.union_volume_m3, metrics.voxel_size_m);
+  const auto mm = shapefit::clump_mass_models(sp, mesh, rho, metrics.voxel_size_m);
 
   // uncorrected: two full balls, overlap counted twice.
   const double m1 = rho * 4.0 / 3 * M_PI * r * r * r;

@@ -43,7 +43,7 @@ struct ClumpMetrics {
   double excess_volume_pct = 0;       // spheres outside the rock
   double rms_surface_distance_m = 0;  // mesh vertices to the union's surface
   double max_surface_distance_m = 0;
-  double voxel_size_m = 0;  // of the level set the volumes were measured on
+  double voxel_size_m = 0;  // spacing of the column grid the volumes were measured on
 };
 
 // A clump in its body frame: origin at the rock's centre of mass, axes along its principal axes
