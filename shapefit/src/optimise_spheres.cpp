@@ -11,11 +11,21 @@
 namespace shapefit {
 namespace {
 
+// Where each centre's signed distance was last computed. A centre that was inside at depth d and
+// has since moved less than d - margin is still deeper than the margin, so its penalty is zero
+// without a query: the same result as querying, at a fraction of the cost.
+struct LastDistance {
+  Eigen::Vector3d at;
+  double depth = -1;  // < 0: not inside, or not computed
+};
+
 struct Problem {
   const meshio::Mesh* mesh;
   const MeshDistance* sdf;
   double k, penalty, margin;
   int evaluations = 0;
+  NearSpheres near;
+  std::vector<LastDistance> last;
   double best = INFINITY;
   std::vector<double> best_x;
 };
@@ -40,15 +50,20 @@ double objective(const std::vector<double>& x, std::vector<double>& grad, void* 
   ++p.evaluations;
   const auto spheres = unpack(x);
   std::vector<double> g;
-  double f = surface_objective(p.mesh->V, spheres, p.k, grad.empty() ? nullptr : &g);
+  double f = surface_objective(p.mesh->V, spheres, p.k, grad.empty() ? nullptr : &g, &p.near);
+  p.last.resize(spheres.size());
   for (size_t i = 0; i < spheres.size(); ++i) {
-    const double s = p.sdf->at(spheres[i].centre_m) + p.margin;
+    const Eigen::Vector3d& c = spheres[i].centre_m;
+    LastDistance& last = p.last[i];
+    if (last.depth > p.margin && (c - last.at).norm() < last.depth - p.margin) continue;
+    Eigen::Vector3d ds;
+    const double sd = p.sdf->signed_distance(c, &ds);
+    last = {c, -sd};
+    const double s = sd + p.margin;
     if (s <= 0) continue;
     f += p.penalty * s * s;
-    if (!grad.empty()) {
-      const Eigen::Vector3d ds = p.sdf->gradient(spheres[i].centre_m);
+    if (!grad.empty())
       for (int d = 0; d < 3; ++d) g[4 * i + d] += 2 * p.penalty * s * ds[d];
-    }
   }
   if (!grad.empty()) grad = g;
   if (f < p.best) {
@@ -82,7 +97,7 @@ OptimiseResult optimise_spheres(const meshio::Mesh& mesh, const MeshDistance& sd
   std::vector<double> x = pack(start);
   for (size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], lb[j], ub[j]);
   for (double k_rel : o.sharpness_rounds) {
-    Problem p{&mesh, &sdf, k_rel / d_eq, o.outside_penalty, h, 0, INFINITY, {}};
+    Problem p{&mesh, &sdf, k_rel / d_eq, o.outside_penalty, h, 0, {}, {}, INFINITY, {}};
     nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x.size()));
     opt.set_lower_bounds(lb);
     opt.set_upper_bounds(ub);
@@ -102,10 +117,10 @@ OptimiseResult optimise_spheres(const meshio::Mesh& mesh, const MeshDistance& sd
   std::vector<clumplib::Sphere> out = unpack(x);
   for (auto& s : out)
     for (int it = 0; it < 8; ++it) {
-      const double d = sdf.at(s.centre_m);
+      Eigen::Vector3d g;
+      const double d = sdf.signed_distance(s.centre_m, &g);
       if (d < 0) break;
-      Eigen::Vector3d g = sdf.gradient(s.centre_m);
-      if (g.norm() < 1e-12) g = -s.centre_m;  // towards the centroid (the body origin)
+      if (g.norm() < 1e-12) g = s.centre_m;  // on the medial axis: step towards the centroid
       s.centre_m -= (d + h) * g.normalized();
     }
   const double end = surface_objective(mesh.V, out, 0.0);

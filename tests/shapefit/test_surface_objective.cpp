@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "meshio/splitmix64.h"
 #include "support/shapes.h"
 
 namespace {
@@ -53,4 +54,57 @@ TEST(SurfaceObjective, SoftMinApproachesTheExactMinAsItSharpens) {
   const meshio::Mesh s = testshapes::icosphere(0.011, 2);
   const double exact = shapefit::surface_objective(s.V, two(), 0.0);
   EXPECT_NEAR(shapefit::surface_objective(s.V, two(), 1e6), exact, 1e-3 * exact);
+}
+
+TEST(SurfaceObjective, ReusedNearSphereListsGiveTheSameObjectiveAndGradientBitForBit) {
+  const meshio::Mesh s = testshapes::icosphere(0.01, 3);
+  meshio::SplitMix64 rng{7};
+  std::vector<clumplib::Sphere> sp;
+  for (int i = 0; i < 40; ++i)
+    sp.push_back(
+        {0.008 * Eigen::Vector3d(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5),
+         0.001 + 0.003 * rng.uniform()});
+  // Sharpness as the fit's rounds use it: 20 to 1280 per equivalent diameter (here 0.02 m).
+  for (double k : {1e3, 1.6e4, 6.4e4}) {
+    SCOPED_TRACE(k);
+    shapefit::NearSpheres lists;
+    int calls = 0;
+    for (int step = 0; step < 30; ++step, ++calls) {
+      // Mostly small moves (the lists hold), now and then a large one (they are renewed).
+      const double size = step % 10 == 9 ? 2e-3 : 2e-5;
+      for (auto& x : sp) {
+        x.centre_m +=
+            size * Eigen::Vector3d(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        x.radius_m = std::max(5e-4, x.radius_m + size * (rng.uniform() - 0.5));
+      }
+      std::vector<double> g_full, g_list;
+      const double f_full = shapefit::surface_objective(s.V, sp, k, &g_full);
+      const double f_list = shapefit::surface_objective(s.V, sp, k, &g_list, &lists);
+      ASSERT_EQ(f_full, f_list);
+      ASSERT_EQ(g_full, g_list);
+    }
+    EXPECT_LT(lists.rebuilds, calls / 2);
+    if (k > 1e4)
+      EXPECT_LT(lists.index.size(), 40u * s.V.rows() / 2) << "the lists leave far spheres out";
+  }
+}
+
+TEST(SurfaceObjective, SoftMinIsMinusLogSumExpOfTheSphereDistances) {
+  // Independent: the definition, with the library's exp, at each vertex.
+  const meshio::Mesh s = testshapes::icosphere(0.01, 2);
+  const std::vector<clumplib::Sphere> sp = {{Eigen::Vector3d(0.002, 0, 0), 0.007},
+                                            {Eigen::Vector3d(-0.003, 0.002, 0), 0.006},
+                                            {Eigen::Vector3d(0, -0.004, 0.003), 0.005}};
+  for (double k : {300.0, 3000.0, 30000.0}) {
+    double sum = 0;
+    for (int p = 0; p < s.V.rows(); ++p) {
+      double z = 0;
+      for (const auto& b : sp)
+        z += std::exp(-k * ((s.V.row(p).transpose() - b.centre_m).norm() - b.radius_m));
+      const double soft = -std::log(z) / k;
+      sum += soft * soft;
+    }
+    const double expected = sum / s.V.rows();
+    EXPECT_NEAR(shapefit::surface_objective(s.V, sp, k), expected, 1e-12 * expected) << k;
+  }
 }
