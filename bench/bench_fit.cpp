@@ -141,15 +141,21 @@ int main(int argc, char** argv) {
   const meshio::Mesh m5k =
       meshio::decimate_mesh(meshio::load_mesh(big.string(), meshio::Unit::m), 5000);
   std::printf("\nA 5,000-face scan (%s decimated), one core:\n", big.filename().c_str());
+  // Five repeats: the fastest is the machine's speed, the median shows how much it wanders
+  // (a shared machine's clock does).
   for (int n : {10, 75}) {
     shapefit::FitOptions o;
     o.spheres = n;
-    const auto r = shapefit::fit_clump(m5k, o);
+    std::vector<shapefit::FitReport> runs;
+    for (int rep = 0; rep < 5; ++rep) runs.push_back(shapefit::fit_clump(m5k, o));
+    std::sort(runs.begin(), runs.end(),
+              [](const auto& a, const auto& b) { return a.seconds < b.seconds; });
+    const auto& r = runs.front();
     std::printf(
-        "  N = %-3d %.2f s (goal %.1f s): start %.2f, optimise %.2f (%d evaluations), volumes "
-        "%.2f, mass %.2f\n",
-        n, r.seconds, n == 10 ? 0.2 : 2.0, r.seconds_start, r.seconds_optimise, r.evaluations,
-        r.seconds_metrics, r.seconds_mass);
+        "  N = %-3d %.2f s fastest of 5, median %.2f s (goal %.1f s): start %.2f, optimise %.2f "
+        "(%d evaluations), volumes %.2f, mass %.2f\n",
+        n, r.seconds, runs[2].seconds, n == 10 ? 0.2 : 2.0, r.seconds_start, r.seconds_optimise,
+        r.evaluations, r.seconds_metrics, r.seconds_mass);
   }
   return 0;
 }
