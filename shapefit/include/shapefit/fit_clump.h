@@ -16,7 +16,9 @@ struct FitOptions {
   bool optimise_spheres = true;  // false: the start alone (to compare against)
   double density_kg_m3 = 2610;   // the study's measured particle density
   double volume_rel_tol = 1e-3;
-  double distance_voxel_fraction = 1.0 / 50.0;  // distance-field voxel, fraction of the longest dim
+  // The distance-transform start's grid voxel, and the depth centres are kept inside by, as a
+  // fraction of the longest dim.
+  double distance_voxel_fraction = 1.0 / 50.0;
 };
 constexpr int kMaxSpheres = 1000;
 
