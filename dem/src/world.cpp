@@ -50,13 +50,43 @@ uint64_t wall_key(int sphere, int wall, int feature) {
          static_cast<uint64_t>(feature & 0xFFFFF);
 }
 
+// The turn per step is about 1e-4 rad, where the Taylor series of sin and cos are exact to far
+// below one ulp: to x^5 and x^6 for |x| < 1e-3 (the next terms are under 1e-21 of the result),
+// to x^9 and x^10 for |x| < 1e-2 (under 1e-27); larger angles go to libm. One half angle gives
+// both the quaternion and the rotation of Lb.
+void sin_cos(double x, double& s, double& c) {
+  constexpr double k3 = 1.0 / 6, k5 = 1.0 / 20, k7 = 1.0 / 42, k9 = 1.0 / 72;
+  constexpr double k2 = 1.0 / 2, k4 = 1.0 / 12, k6 = 1.0 / 30, k8 = 1.0 / 56, k10 = 1.0 / 90;
+  const double x2 = x * x;
+  if (x2 < 1e-6) {
+    s = x * (1 - x2 * k3 * (1 - x2 * k5));
+    c = 1 - x2 * k2 * (1 - x2 * k4 * (1 - x2 * k6));
+  } else if (x2 < 1e-4) {
+    s = x * (1 - x2 * k3 * (1 - x2 * k5 * (1 - x2 * k7 * (1 - x2 * k9))));
+    c = 1 - x2 * k2 * (1 - x2 * k4 * (1 - x2 * k6 * (1 - x2 * k8 * (1 - x2 * k10))));
+  } else {
+    s = std::sin(x);
+    c = std::cos(x);
+  }
+}
+
 // One rotation of the symplectic splitting for the free rigid body (Dullweber, Leimkuhler &
-// McLachlan 1997, J. Chem. Phys. 107, 5840): turn about principal axis k for time tau.
-void rotate_about(Body& b, Eigen::Vector3d& Lb, int k, double tau) {
-  const double phi = tau * Lb[k] / b.principal_moments_kgm2[k];
-  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k);
-  b.q = b.q * Eigen::Quaterniond(Eigen::AngleAxisd(phi, axis));
-  Lb = Eigen::AngleAxisd(-phi, axis) * Lb;
+// McLachlan 1997, J. Chem. Phys. 107, 5840): turn about principal axis k for time tau, by
+// phi = tau Lb_k / I_k (inv_I: the inverse principal moments).
+void rotate_about(Eigen::Quaterniond& q, Eigen::Vector3d& Lb, const Eigen::Vector3d& inv_I, int k,
+                  double tau) {
+  const double phi = tau * Lb[k] * inv_I[k];
+  double sh, ch;
+  sin_cos(0.5 * phi, sh, ch);
+  Eigen::Quaterniond r(ch, 0, 0, 0);
+  r.vec()[k] = sh;
+  q = q * r;
+  // Lb turned by -phi about axis k: cos phi = 1 - 2 sin^2(phi/2), sin phi = 2 sin cos (phi/2).
+  const double c = 1 - 2 * sh * sh, s = 2 * sh * ch;
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const double li = Lb[i], lj = Lb[j];
+  Lb[i] = c * li + s * lj;
+  Lb[j] = -s * li + c * lj;
 }
 
 }  // namespace
@@ -518,24 +548,32 @@ void World::add_wall_contacts() {
     int feature_id, feature_kind;
   };
   std::vector<Hit> hits;
+  size_t touched = 0;  // stored wall contacts touched this step
   for (size_t wi = 0; wi < walls_.size(); ++wi) {
     Wall& w = walls_[wi];
     if (time_ < w.start_s || time_ >= w.end_s) continue;
-    Eigen::Matrix3d R;
-    Eigen::Vector3d t;
-    wall_pose(w, R, t);
-    std::vector<std::array<Eigen::Vector3d, 3>> tris;
-    if (w.kind == Wall::Kind::triangles) {
-      tris.reserve(w.triangles.size());
-      for (const auto& tr : w.triangles)
-        tris.push_back({R * tr[0] + t, R * tr[1] + t, R * tr[2] + t});
+    // A static wall is where it was made; a moving one is posed for this time.
+    const bool moving = !wall_is_static(w);
+    Eigen::Vector3d p0 = w.point_m, n0 = w.normal;
+    moved_triangles_.clear();
+    if (moving) {
+      Eigen::Matrix3d R;
+      Eigen::Vector3d t;
+      wall_pose(w, R, t);
+      if (w.kind == Wall::Kind::triangles)
+        for (const auto& tr : w.triangles)
+          moved_triangles_.push_back({R * tr[0] + t, R * tr[1] + t, R * tr[2] + t});
+      p0 = R * w.point_m + t, n0 = R * w.normal;
     }
-    const Eigen::Vector3d p0 = R * w.point_m + t, n0 = R * w.normal;
-    if (wall_is_static(w) && !wall_list_current(wi)) {
+    const std::vector<std::array<Eigen::Vector3d, 3>>& tris =
+        moving ? moved_triangles_ : w.triangles;
+    bool current = !moving && wall_list_current(wi);
+    if (!moving && !current) {
       if (wall_lists_.size() < walls_.size()) wall_lists_.resize(walls_.size());
       build_wall_list(wi);
+      current = wall_list_current(wi);
     }
-    const WallList* list = wall_list_current(wi) ? &wall_lists_[wi] : nullptr;
+    const WallList* list = current ? &wall_lists_[wi] : nullptr;
     const size_t count = list ? list->spheres.size() : pos_.size();
     for (size_t c = 0; c < count; ++c) {
       const size_t k = list ? list->spheres[c] : c;
@@ -575,9 +613,10 @@ void World::add_wall_contacts() {
           int feature;
           const Eigen::Vector3d q = closest_on_triangle(x, tr[0], tr[1], tr[2], feature);
           const Eigen::Vector3d dv = q - x;
-          const double dist = dv.norm();
-          if (dist < r && dist > 0)
-            hits.push_back({q, dv / dist, r - dist, static_cast<int>(ti), feature});
+          const double d2 = dv.squaredNorm();
+          if (!(d2 < r * r && d2 > 0)) continue;  // the root only for a touch
+          const double dist = std::sqrt(d2);
+          hits.push_back({q, dv / dist, r - dist, static_cast<int>(ti), feature});
         }
         // A sphere on a face also touches that face's edges through its neighbours: keep face
         // contacts if there are any, else only the deepest edge or vertex contact.
@@ -621,6 +660,7 @@ void World::add_wall_contacts() {
         const uint64_t key = wall_key(static_cast<int>(k), static_cast<int>(wi), h.feature_id);
         auto [it, fresh] = wall_history_.try_emplace(key);
         if (fresh) it->second.history.assign(law_.history_size(), 0.0);
+        touched += it->second.step != steps_;
         it->second.step = steps_;
         const ContactLaw::Result res = law_.evaluate(in, it->second.history.data());
         ++contacts_this_step_;
@@ -632,9 +672,11 @@ void World::add_wall_contacts() {
       }
     }
   }
-  // Contacts that ended this step lose their history.
-  for (auto it = wall_history_.begin(); it != wall_history_.end();)
-    it = it->second.step == steps_ ? std::next(it) : wall_history_.erase(it);
+  // Contacts that ended this step lose their history (when every stored one was touched, none
+  // ended: the common case of a bed at rest needs no pass over the store).
+  if (touched != wall_history_.size())
+    for (auto it = wall_history_.begin(); it != wall_history_.end();)
+      it = it->second.step == steps_ ? std::next(it) : wall_history_.erase(it);
 }
 
 void World::step() {
@@ -666,11 +708,12 @@ void World::step() {
                   .normalized();
       } else {
         Eigen::Vector3d Lb = b.q.conjugate() * b.L;
-        rotate_about(b, Lb, 0, h);
-        rotate_about(b, Lb, 1, h);
-        rotate_about(b, Lb, 2, dt_);
-        rotate_about(b, Lb, 1, h);
-        rotate_about(b, Lb, 0, h);
+        const Eigen::Vector3d inv_I = I.cwiseInverse();
+        rotate_about(b.q, Lb, inv_I, 0, h);
+        rotate_about(b.q, Lb, inv_I, 1, h);
+        rotate_about(b.q, Lb, inv_I, 2, dt_);
+        rotate_about(b.q, Lb, inv_I, 1, h);
+        rotate_about(b.q, Lb, inv_I, 0, h);
         b.q.normalize();
       }
     }

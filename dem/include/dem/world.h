@@ -160,6 +160,7 @@ class World {
   std::vector<Pair> pairs_;
   std::vector<double> pair_history_;  // law_.history_size() per pair, in pair order
   std::vector<PairForce> pair_force_;
+  std::vector<std::array<Eigen::Vector3d, 3>> moved_triangles_;  // a moving wall, this step
   std::vector<Eigen::Vector3d> omega_;  // angular velocities of this step's force pass
   // What the pair pass reads of each body, packed (a Body is several cache lines).
   struct Kinematics {
