@@ -76,7 +76,7 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
   auto hold = [&](double target) {
     int calm = 0;
     const double t_end = w.time_s() + 0.4;
-    double f_prev = NAN, dz_prev = 0;
+    double f_prev = NAN, dz_prev = 0, err_prev = 0;
     while (w.time_s() < t_end) {
       for (int i = 0; i < 20; ++i) w.step();
       const double f = w.walls()[lid_id].force_N.z();
@@ -85,6 +85,12 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
         if (k_obs > 0) k_est = std::clamp(0.7 * k_est + 0.3 * k_obs, k_min, k_max);
       }
       const double err = target - f;
+      // Moves too small for a secant (a loose bed under a lid that assumed a stiff one) must
+      // not stall the servo: an error that keeps its sign and does not halve means the bed is
+      // softer than the estimate.
+      if (err * err_prev > 0 && std::abs(err) > 0.5 * std::abs(err_prev))
+        k_est = std::max(k_min, 0.7 * k_est);
+      err_prev = err;
       const double dz = std::clamp(0.5 * err / k_est, -0.05 * rmean, 0.05 * rmean);
       w.walls()[lid_id].point_m.z() -= dz;
       f_prev = f, dz_prev = dz;
