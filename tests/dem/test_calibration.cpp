@@ -240,6 +240,33 @@ TEST(Calibrate, TheStudysSweepsAndTheJointFitRecoverAKnownDensityAndWallFriction
   EXPECT_NEAR(joint.final.particle_density_kg_m3, 2000, kDensityTolerance);
 }
 
+// The repose test starts from the bulk density test's full box, so a lab run needing both
+// fills the box once: its bulk density, porosity and their seed spread must be those of the
+// fill test run alone, to the last bit (the same seed pours the same box).
+TEST(LabRuns, ALabWithReposeTakesTheBulkDensityFromTheReposeBoxExactly) {
+  dem::Microproperties m;
+  m.mass_model = "mesh";
+  m.kn_N_m = 1e6;
+  dem::LabOptions o;
+  o.particles = 20;
+  o.seeds = 2;
+  o.jobs = 2;
+  const std::vector<std::string> fill = {"fill.bulk_density_kg_m3", "fill.porosity"};
+  const dem::LabResult alone = dem::run_lab(library(), m, fill, o);
+  const dem::LabResult both = dem::run_lab(
+      library(), m, {"fill.bulk_density_kg_m3", "fill.porosity", "repose.angle_deg"}, o);
+  for (const std::string& k : fill) {
+    EXPECT_EQ(alone.value.at(k), both.value.at(k)) << k;
+    EXPECT_EQ(alone.spread.at(k), both.spread.at(k)) << k;
+    EXPECT_GT(alone.spread.at(k), 0) << k;  // two seeds, two packings
+  }
+  EXPECT_TRUE(both.value.count("repose.angle_deg"));
+  int fill_curves = 0;
+  for (const auto& [experiment, curve] : both.curves)
+    fill_curves += experiment == "fill" && curve.name == "density_profile";
+  EXPECT_EQ(fill_curves, 1);
+}
+
 // The hidden-effect tests: the truth is the baseline model (uncorrected mass, linear contact,
 // no rolling resistance) at microproperties drawn from a seed, plus one hidden change; the
 // virtual lab measures it with insertion seeds diagnose never uses.

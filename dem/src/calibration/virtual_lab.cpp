@@ -43,6 +43,13 @@ LabResult run_lab(const clumplib::Library& lib, const Microproperties& m,
         std::find(experiments.begin(), experiments.end(), e) == experiments.end())
       experiments.push_back(e);
   }
+  // The repose test starts from the bulk density test's full box and reports its results too
+  // ("fill.<result>"): a lab that needs both fills the box once.
+  const auto fill_it = std::find(experiments.begin(), experiments.end(), "fill");
+  const bool fill_in_repose =
+      fill_it != experiments.end() &&
+      std::find(experiments.begin(), experiments.end(), "repose") != experiments.end();
+  if (fill_in_repose) experiments.erase(fill_it);
   const Properties props = to_properties(m);
   std::vector<ExperimentResult> results(experiments.size());
   tbb::task_arena arena(std::max(1, o.jobs));
@@ -62,7 +69,8 @@ LabResult run_lab(const clumplib::Library& lib, const Microproperties& m,
       out.spread[k] = 0;
       continue;
     }
-    const std::string e = k.substr(0, k.find('.')), q = k.substr(k.find('.') + 1);
+    std::string e = k.substr(0, k.find('.')), q = k.substr(k.find('.') + 1);
+    if (e == "fill" && fill_in_repose) e = "repose", q = "fill." + q;
     const ExperimentResult& r =
         results[std::find(experiments.begin(), experiments.end(), e) - experiments.begin()];
     out.value[k] = r.scalar(q);
@@ -72,7 +80,15 @@ LabResult run_lab(const clumplib::Library& lib, const Microproperties& m,
                      "the run did not reach the state it measures (e.g. no flow)");
   }
   for (size_t i = 0; i < experiments.size(); ++i)
-    for (const Curve& c : results[i].curves) out.curves.push_back({experiments[i], c});
+    for (Curve c : results[i].curves) {
+      if (c.name.rfind("fill.", 0) == 0) {  // the box of the repose test, as the fill test's
+        if (!fill_in_repose) continue;
+        c.name = c.name.substr(5);
+        out.curves.push_back({"fill", c});
+      } else {
+        out.curves.push_back({experiments[i], c});
+      }
+    }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.progress) o.progress("lab run in " + std::to_string(out.wall_s) + " s");
   if (o.remember) o.remember(m, keys, o, out);

@@ -35,11 +35,7 @@ double fill_box(Run& run, const clumplib::Library& lib, const Properties& props,
   return L;
 }
 
-ExperimentResult fill(const clumplib::Library& lib, const Properties& props,
-                      const ExperimentOptions& o, uint64_t seed) {
-  Run run(props);
-  const double L = fill_box(run, lib, props, o, seed);
-  ExperimentResult r;
+int measure_fill(const Run& run, double L, const std::string& prefix, ExperimentResult& r) {
   double mass = 0, solid = 0;
   int n = 0;
   for (size_t i = 0; i < run.bodies.size(); ++i)
@@ -49,20 +45,31 @@ ExperimentResult fill(const clumplib::Library& lib, const Properties& props,
   const double top = surface_height_m(run.world);
   const Packing c = sample_packing(run, Eigen::Vector3d(0.25, 0.25, 0.25) * L,
                                    Eigen::Vector3d(0.75, 0.75, 0.75) * L);
-  r.scalars = {{"bulk_density_kg_m3", mass / V},
-               {"porosity", 1 - solid / V},
-               {"bulk_density_central_kg_m3", c.bulk_density_kg_m3},
-               {"porosity_central", 1 - c.solid_fraction},
-               {"box_side_m", L},
-               {"surface_height_m", top},
-               {"clumps_in_box", n}};
-  Curve profile{"density_profile", {"z_m", "bulk_density_kg_m3", "porosity"}, {}};
+  for (const auto& [k, v] : std::vector<std::pair<std::string, double>>{
+           {"bulk_density_kg_m3", mass / V},
+           {"porosity", 1 - solid / V},
+           {"bulk_density_central_kg_m3", c.bulk_density_kg_m3},
+           {"porosity_central", 1 - c.solid_fraction},
+           {"box_side_m", L},
+           {"surface_height_m", top},
+           {"clumps_in_box", n}})
+    r.scalars.push_back({prefix + k, v});
+  Curve profile{prefix + "density_profile", {"z_m", "bulk_density_kg_m3", "porosity"}, {}};
   for (int k = 0; k < 10; ++k) {
     const Packing p = sample_packing(run, Eigen::Vector3d(0, 0, k * L / 10),
                                      Eigen::Vector3d(L, L, (k + 1) * L / 10), 32);
     profile.rows.push_back({(k + 0.5) * L / 10, p.bulk_density_kg_m3, 1 - p.solid_fraction});
   }
   r.curves.push_back(profile);
+  return n;
+}
+
+ExperimentResult fill(const clumplib::Library& lib, const Properties& props,
+                      const ExperimentOptions& o, uint64_t seed) {
+  Run run(props);
+  const double L = fill_box(run, lib, props, o, seed);
+  ExperimentResult r;
+  const int n = measure_fill(run, L, "", r);
   r.clumps = n;
   snapshot(run, o, "fill_seed" + std::to_string(seed));
   r.simulated_s = run.world.time_s();

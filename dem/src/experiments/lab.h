@@ -53,10 +53,15 @@ struct PourShape {
 
 // Pours `count` clumps from a region [lo, hi] (seeded), recording their templates and volumes.
 // When no more fit for 3 s of pouring, the pour ends if at least `enough` are in (negative: all
-// are needed), else throws DemError.
+// are needed), else throws DemError. With `enough` in and the bed at rest, the rest of the 3 s
+// is one search with as many insertion attempts.
 void pour(Run& run, const clumplib::Library& lib, const Properties& props, int count,
           const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed, int enough = -1,
           const PourShape& shape = {});
+
+// The root-mean-square speed of the active clumps' surfaces (|v| + |omega| r_bound), m/s; 0
+// when there are none.
+double rms_surface_speed_m_s(const Run& run);
 
 // Runs until the clumps' RMS speed is below v_m_s (checked every 0.01 s) or t_max_s more
 // seconds have passed. Clumps below z_remove_m are removed on the way (fallen off a platform).
@@ -86,6 +91,14 @@ double mean(const std::vector<double>& v);
 double stdev(const std::vector<double>& v);
 // Least-squares slope and intercept of y on x.
 std::pair<double, double> line_fit(const std::vector<double>& x, const std::vector<double>& y);
+
+// The box filled level to its rim for the bulk density test (shared with repose); returns its
+// side length, m.
+double fill_box(Run& run, const clumplib::Library& lib, const Properties& props,
+                const ExperimentOptions& o, uint64_t seed);
+// The bulk density test's results for the box of side L filled by fill_box: scalars and the
+// density profile curve, named with `prefix` in front, added to r. Returns the clumps in the box.
+int measure_fill(const Run& run, double L, const std::string& prefix, ExperimentResult& r);
 
 // The experiments, one seed each.
 ExperimentResult fill(const clumplib::Library&, const Properties&, const ExperimentOptions&,

@@ -11,13 +11,14 @@
 
 namespace dem::lab {
 
-double fill_box(Run& run, const clumplib::Library& lib, const Properties& props,
-                const ExperimentOptions& o, uint64_t seed);
-
 ExperimentResult repose(const clumplib::Library& lib, const Properties& props,
                         const ExperimentOptions& o, uint64_t seed) {
   Run run(props);
   const double L = fill_box(run, lib, props, o, seed);
+  // The study's repose test starts from the bulk density test's full box: its results come with
+  // this one's, as "fill.<result>" (so a lab that needs both fills the box once).
+  ExperimentResult r;
+  measure_fill(run, L, "fill.", r);
   const double s = L / 0.3;
   // Walls 1..4 are the sides (x0, x1, y0, y1); the floor (0) is the platform.
   for (int side = 1; side <= 4; ++side) {
@@ -55,13 +56,14 @@ ExperimentResult repose(const clumplib::Library& lib, const Properties& props,
     if (x.size() < 3) continue;
     angles.push_back(std::atan(std::max(0.0, -line_fit(x, y).first)) * 180 / M_PI);
   }
-  ExperimentResult r;
   int left = 0;
   for (int b : run.bodies) left += w.body_active(b) && w.bodies()[b].x.z() > 0;
-  r.scalars = {{"angle_deg", mean(angles)},
-               {"angle_spread_deg", stdev(angles)},
-               {"directions", static_cast<double>(angles.size())},
-               {"clumps_on_platform", static_cast<double>(left)}};
+  for (const auto& [k, v] : std::vector<std::pair<std::string, double>>{
+           {"angle_deg", mean(angles)},
+           {"angle_spread_deg", stdev(angles)},
+           {"directions", static_cast<double>(angles.size())},
+           {"clumps_on_platform", static_cast<double>(left)}})
+    r.scalars.push_back({k, v});
   r.curves.push_back(prof);
   r.clumps = static_cast<int>(run.bodies.size());
   snapshot(run, o, "repose_seed" + std::to_string(seed));
