@@ -109,14 +109,7 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
   s.allowed = shape.allowed;
   const double volume_scale = std::pow(shape.size_scale, 3);
   s.velocity_m_s = Eigen::Vector3d(0, 0, -1.0);  // poured, not dropped from rest: clears faster
-  size_t done = 0;
-  double last_progress = run.world.time_s();
-  for (int wave = 0; done < order.size(); ++wave) {
-    s.templates.assign(order.begin() + done, order.end());
-    s.count = static_cast<int>(s.templates.size());
-    s.seed = seed * 1000003 + wave;
-    std::vector<int> tmpl;
-    const std::vector<int> b = insert_clumps(run.world, lib, s, &tmpl);
+  auto record = [&](const std::vector<int>& b, const std::vector<int>& tmpl) {
     for (size_t i = 0; i < b.size(); ++i) {
       run.bodies.push_back(b[i]);
       run.templates.push_back(tmpl[i]);
@@ -125,6 +118,16 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
                                         ->clump.metrics.union_volume_m3 *
                                     volume_scale);
     }
+  };
+  size_t done = 0;
+  double last_progress = run.world.time_s();
+  for (int wave = 0; done < order.size(); ++wave) {
+    s.templates.assign(order.begin() + done, order.end());
+    s.count = static_cast<int>(s.templates.size());
+    s.seed = seed * 1000003 + wave;
+    std::vector<int> tmpl;
+    const std::vector<int> b = insert_clumps(run.world, lib, s, &tmpl);
+    record(b, tmpl);
     done += b.size();
     if (!b.empty()) last_progress = run.world.time_s();
     // The next clump in line found no room (in a small container the largest rock may not fit
@@ -133,15 +136,59 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
       std::rotate(order.begin() + static_cast<long>(done),
                   order.begin() + static_cast<long>(done) + 1, order.end());
     if (done >= order.size()) break;
-    if (run.world.time_s() - last_progress > 3.0) {
-      // Full: a container scaled down to a few dozen clumps, a few clump sizes across, packs
-      // looser than the pour's headroom allows for. Enough for the test is enough.
-      if (enough >= 0 && done >= static_cast<size_t>(enough)) break;
+    // Full: a container scaled down to a few dozen clumps, a few clump sizes across, packs
+    // looser than the pour's headroom allows for. Enough for the test is enough, after three
+    // seconds without room: the bed settles and makes room, and every 0.05 s the clump at the
+    // front of the line tries again (200 attempts, then it goes to the back). Once the bed is at
+    // rest its room no longer changes, so the rest of that wait is one search: each clump still
+    // in line gets its share of the attempts the remaining waves would have made.
+    const bool have_enough = enough >= 0 && done >= static_cast<size_t>(enough);
+    const double waited = run.world.time_s() - last_progress;
+    if (have_enough && waited > 0.5 && waited < 3.0 && rms_surface_speed_m_s(run) < 0.02) {
+      const size_t left = order.size() - done;
+      InsertSpec one = s;
+      one.count = 1;
+      one.max_attempts_per_clump =
+          std::max(s.max_attempts_per_clump,
+                   static_cast<int>((3.0 - waited) / 0.05 * s.max_attempts_per_clump / left));
+      bool placed = false;
+      for (size_t k = 0; k < left && !placed; ++k) {
+        one.templates = {order[done + k]};
+        one.seed = seed * 1000003 + wave + 7919 * (k + 1);
+        std::vector<int> tmpl;
+        const std::vector<int> b = insert_clumps(run.world, lib, one, &tmpl);
+        if (b.empty()) continue;
+        record(b, tmpl);
+        std::swap(order[done], order[done + k]);
+        ++done;
+        placed = true;
+      }
+      if (!placed) break;
+      last_progress = run.world.time_s();
+      if (done >= order.size()) break;
+      run.world.run_until(run.world.time_s() + 0.05);
+      continue;
+    }
+    if (waited > 3.0) {
+      if (have_enough) break;
       throw DemError("no room to pour more clumps: the container is full to the insertion region",
                      "pour fewer clumps (--particles) or use a larger container");
     }
     run.world.run_until(run.world.time_s() + 0.05);
   }
+}
+
+double rms_surface_speed_m_s(const Run& run) {
+  const World& w = run.world;
+  double sum = 0;
+  int n = 0;
+  for (int b : run.bodies) {
+    if (!w.body_active(b)) continue;
+    const Body& B = w.bodies()[b];
+    const double v = B.v.norm() + B.omega().norm() * B.bounding_radius_m;
+    sum += v * v, ++n;
+  }
+  return n ? std::sqrt(sum / n) : 0.0;
 }
 
 void settle(Run& run, double t_max_s, double v_m_s, double z_remove_m) {
@@ -153,19 +200,9 @@ void settle(Run& run, double t_max_s, double v_m_s, double z_remove_m) {
     w.run_until(std::min(t_start + t_max_s, t_start + 0.01 * k));
     // Settled when the root-mean-square speed of the clumps' surfaces is below v: one clump
     // rocking in a gap must not keep a whole bed waiting.
-    double sum = 0;
-    int n = 0;
-    for (int b : run.bodies) {
-      if (!w.body_active(b)) continue;
-      const Body& B = w.bodies()[b];
-      if (B.x.z() < z_remove_m) {
-        w.remove_body(b);
-        continue;
-      }
-      const double v = B.v.norm() + B.omega().norm() * B.bounding_radius_m;
-      sum += v * v, ++n;
-    }
-    if (n == 0 || std::sqrt(sum / n) < v_m_s) return;
+    for (int b : run.bodies)
+      if (w.body_active(b) && w.bodies()[b].x.z() < z_remove_m) w.remove_body(b);
+    if (rms_surface_speed_m_s(run) < v_m_s) return;
   }
 }
 
