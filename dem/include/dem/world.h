@@ -170,7 +170,7 @@ class World {
   std::vector<Kinematics> kin_;
   struct WallContact {
     std::vector<double> history;
-    int64_t step;  // the last step it touched
+    int64_t step = -1;  // the last step it touched (none yet)
   };
   std::unordered_map<uint64_t, WallContact> wall_history_;  // key: (sphere, wall, feature)
   // Verlet lists for walls that do not move, built with the neighbour list: the spheres within

@@ -58,12 +58,10 @@ ExperimentResult repose(const clumplib::Library& lib, const Properties& props,
   }
   int left = 0;
   for (int b : run.bodies) left += w.body_active(b) && w.bodies()[b].x.z() > 0;
-  for (const auto& [k, v] : std::vector<std::pair<std::string, double>>{
-           {"angle_deg", mean(angles)},
-           {"angle_spread_deg", stdev(angles)},
-           {"directions", static_cast<double>(angles.size())},
-           {"clumps_on_platform", static_cast<double>(left)}})
-    r.scalars.push_back({k, v});
+  r.scalars.insert(r.scalars.end(), {{"angle_deg", mean(angles)},
+                                     {"angle_spread_deg", stdev(angles)},
+                                     {"directions", static_cast<double>(angles.size())},
+                                     {"clumps_on_platform", static_cast<double>(left)}});
   r.curves.push_back(prof);
   r.clumps = static_cast<int>(run.bodies.size());
   snapshot(run, o, "repose_seed" + std::to_string(seed));
