@@ -64,6 +64,7 @@ rockclump_test(test_dem
   dem/test_sliding_and_rolling.cpp
   dem/test_rigid_rotation.cpp
   dem/test_settled_column.cpp
+  dem/test_pair_pass.cpp
   dem/test_solver_errors.cpp
   dem/test_wall_lists.cpp
   dem/test_tube_wall.cpp

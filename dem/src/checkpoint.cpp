@@ -10,7 +10,7 @@
 namespace dem {
 namespace {
 
-constexpr char kMagic[8] = {'R', 'C', 'K', 'P', 'T', '0', '0', '1'};
+constexpr char kMagic[8] = {'R', 'C', 'K', 'P', 'T', '0', '0', '2'};
 constexpr char kEnd[8] = {'R', 'C', 'K', 'P', 'T', 'E', 'N', 'D'};
 
 struct Writer {
@@ -102,6 +102,9 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     w.put(k);
     w.doubles(h);
   }
+  w.put(s.time_at_build_s);
+  w.put(static_cast<uint64_t>(s.positions_at_build_m.size()));
+  for (const auto& p : s.positions_at_build_m) w.vec(p);
   w.b.append(kEnd, 8);
   try {
     clumplib::atomic_write(path, w.b);
@@ -160,6 +163,10 @@ Checkpoint read_checkpoint(const std::string& path) {
     const uint64_t key = r.get<uint64_t>();
     s.wall_history.push_back({key, r.doubles()});
   }
+  s.time_at_build_s = r.get<double>();
+  const uint64_t ns = r.count(b.size() / 24);
+  s.positions_at_build_m.resize(ns);
+  for (auto& p : s.positions_at_build_m) p = r.vec();
   if (r.at + 8 != b.size()) throw DemError(path + ": checkpoint is corrupt (trailing bytes)", "");
   return c;
 }

@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "dem/dem_error.h"
 
@@ -282,7 +284,11 @@ void World::rebuild_neighbours() {
   const std::vector<double> old_history = std::move(pair_history_);
   pairs_.clear();
   pair_history_.clear();
+  slot_sphere_.clear();
+  spatial_slots_ = false;
+  slot_pairs_begin_.assign(1, 0);
   const size_t n = pos_.size();
+  sphere_slot_.assign(n, -1);
   if (n == 0) return;
   double rmax = 0;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
@@ -320,27 +326,52 @@ void World::rebuild_neighbours() {
   std::vector<int> fill(head.begin(), head.end() - 1);
   for (size_t k = 0; k < n; ++k)
     if (cid[k] >= 0) order[fill[cid[k]]++] = static_cast<int>(k);
-  for (size_t k = 0; k < n; ++k) {
-    if (cid[k] < 0) continue;
-    const Eigen::Vector3i c = cell_of(pos_[k]);
+  // The pairs: each within reach once (c < s in cell order).
+  for (int c = 0; c < head[ncell]; ++c) {
+    const int k = order[c];
+    const Eigen::Vector3i cc = cell_of(pos_[k]);
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          const Eigen::Vector3i o = c + Eigen::Vector3i(dx, dy, dz);
+          const Eigen::Vector3i o = cc + Eigen::Vector3i(dx, dy, dz);
           if ((o.array() < 0).any() || (o.array() >= dims.array()).any()) continue;
           const int oc = o.x() + dims.x() * (o.y() + dims.y() * o.z());
-          for (int s = head[oc]; s < head[oc + 1]; ++s) {
+          for (int s = std::max(head[oc], c + 1); s < head[oc + 1]; ++s) {
             const int j = order[s];
-            if (j <= static_cast<int>(k) || sphere_body_[j] == sphere_body_[k]) continue;
+            if (sphere_body_[j] == sphere_body_[k]) continue;
             const double reach = radius_[k] + radius_[j] + skin_;
             if ((pos_[j] - pos_[k]).squaredNorm() > reach * reach) continue;
-            pairs_.push_back(Pair{static_cast<int>(k), j, false});
+            pairs_.push_back(Pair{std::min(k, j), std::max(k, j), 0, 0, false});
           }
         }
   }
-  // Deterministic order whatever the cell layout: by (i, j).
-  std::sort(pairs_.begin(), pairs_.end(),
-            [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  // The slots. In a large dense packing (several pairs per sphere, more spheres than the core's
+  // cache holds) they go cell by cell, so a pair's two spheres are near each other in the arrays
+  // the pair pass reads; the price is moving each body's state into its slots and back every
+  // step, which a sparse packing (a pour) or a small one does not repay: there the slots keep
+  // the spheres' own order.
+  const int slots = head[ncell];
+  spatial_slots_ = static_cast<size_t>(slots) >= settings_.spatial_min_spheres &&
+                   pairs_.size() >= 2 * static_cast<size_t>(slots);
+  const bool spatial = spatial_slots_;
+  slot_sphere_.assign(order.begin(), order.begin() + slots);
+  if (!spatial) std::sort(slot_sphere_.begin(), slot_sphere_.end());
+  sphere_slot_.assign(n, -1);
+  slot_const_.resize(slots);
+  for (int a = 0; a < slots; ++a) {
+    const int k = slot_sphere_[a];
+    const Body& b = bodies_[sphere_body_[k]];
+    sphere_slot_[k] = a;
+    slot_const_[a] = {radius_[k], b.fixed ? INFINITY : b.mass_kg, spatial ? a : sphere_body_[k]};
+  }
+  for (Pair& p : pairs_) p.a = sphere_slot_[p.i], p.b = sphere_slot_[p.j];
+  // In slot order, so the pass walks the slots forward.
+  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& x, const Pair& y) {
+    const int x0 = std::min(x.a, x.b), y0 = std::min(y.a, y.b);
+    return x0 != y0 ? x0 < y0 : std::max(x.a, x.b) < std::max(y.a, y.b);
+  });
+  // The pairs and slots depend only on the positions at this rebuild: deterministic, and a
+  // checkpoint keeps those positions so a resumed run rebuilds the same.
   pair_history_.assign(pairs_.size() * H, 0.0);
   for (size_t n = 0; n < pairs_.size(); ++n) {
     auto it = keep.find(pair_key(pairs_[n].i, pairs_[n].j));
@@ -348,6 +379,18 @@ void World::rebuild_neighbours() {
     pairs_[n].touching = true;
     std::copy(old_history.begin() + it->second, old_history.begin() + it->second + H,
               pair_history_.begin() + n * H);
+  }
+  // Each slot's pairs, ascending, for the threaded pass's sums.
+  const int accumulators = spatial ? slots : static_cast<int>(bodies_.size());
+  slot_pairs_begin_.assign(accumulators + 1, 0);
+  for (const Pair& p : pairs_)
+    ++slot_pairs_begin_[slot_const_[p.a].kin + 1], ++slot_pairs_begin_[slot_const_[p.b].kin + 1];
+  for (int a = 0; a < accumulators; ++a) slot_pairs_begin_[a + 1] += slot_pairs_begin_[a];
+  slot_pairs_.resize(2 * pairs_.size());
+  std::vector<int> at(slot_pairs_begin_.begin(), slot_pairs_begin_.end() - 1);
+  for (size_t m = 0; m < pairs_.size(); ++m) {
+    slot_pairs_[at[slot_const_[pairs_[m].a].kin]++] = static_cast<int>(m);
+    slot_pairs_[at[slot_const_[pairs_[m].b].kin]++] = -static_cast<int>(m) - 1;
   }
   build_wall_lists();
 }
@@ -425,7 +468,30 @@ void World::build_wall_list(size_t wi) {
   }
 }
 
-void World::compute_forces() {
+void World::size_bodies_arrays() {
+  omega_.resize(bodies_.size());
+  slot_x_.resize(slot_sphere_.size());
+  kin_.resize(spatial_slots_ ? slot_sphere_.size() : bodies_.size());
+}
+
+void World::load_body(size_t i) {
+  // The force starts at the body's weight; its kinematics and its spheres go where the pair pass
+  // reads them. (The slots are in space's order, the bodies in the user's: these are scattered
+  // stores, which do not wait the way gathered loads would.)
+  Body& b = bodies_[i];
+  b.force = b.mass_kg * settings_.gravity_m_s2;
+  b.torque.setZero();
+  omega_[i] = b.omega();
+  for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
+    const int a = sphere_slot_[k];
+    if (a < 0 || !spatial_slots_) continue;
+    slot_x_[a] = pos_[k];
+    kin_[a] = {b.x, b.v, omega_[i]};
+  }
+  if (!spatial_slots_) kin_[i] = {b.x, b.v, omega_[i]};
+}
+
+void World::compute_forces(double kick_s, bool bodies_loaded) {
   contacts_this_step_ = 0;
   // A static wall moved by hand (a servo-controlled lid) does work F . d on the particles; the
   // energy budget counts it. A wall otherwise reshaped starts the budget again.
@@ -446,98 +512,193 @@ void World::compute_forces() {
   }
   for (Wall& w : walls_) w.force_N.setZero();
   wall_elastic_J_ = 0;
-  omega_.resize(bodies_.size());
-  kin_.resize(bodies_.size());
-  for (size_t i = 0; i < bodies_.size(); ++i) {  // one pass over the bodies
-    Body& b = bodies_[i];
-    b.force = b.mass_kg * settings_.gravity_m_s2;
-    b.torque.setZero();
-    omega_[i] = b.omega();
-    kin_[i] = {b.x, b.v, omega_[i], b.fixed ? INFINITY : b.mass_kg};
+  if (!bodies_loaded) {
+    size_bodies_arrays();
+    for (size_t i = 0; i < bodies_.size(); ++i) load_body(i);
   }
-
-  const double max_frac = settings_.max_overlap_fraction;
-  auto check_overlap = [&](double overlap, double r, int body, int other) {
-    if (overlap > max_frac * r) {
-      std::ostringstream m;
-      m << "overlap of " << 100 * overlap / r << " % of a sphere's radius between body " << body
-        << " and body " << other << " at t = " << time_ << " s";
-      throw DemError(
-          m.str(),
-          "the time step is too large for the stiffness, the bodies were created overlapping, "
-          "or a wall moves too fast");
-    }
-  };
-
-  const int H = law_.history_size();
-  pair_force_.resize(pairs_.size());
-  auto pass = [&](const tbb::blocked_range<size_t>& range) {
-    // Two passes: which pairs touch (branch-free: touching and not alternate unpredictably
-    // in a dense bed), then the contact law on those only.
-    thread_local std::vector<size_t> touching;
-    if (touching.size() < range.size()) touching.resize(range.size());
-    size_t count = 0;
-    for (size_t n = range.begin(); n < range.end(); ++n) {
-      Pair& p = pairs_[n];
-      PairForce& out = pair_force_[n];
-      out.force.setZero();
-      out.torque_i.setZero();
-      out.torque_j.setZero();
-      const double dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm(), sum = radius_[p.i] + radius_[p.j];
-      const bool t = dist2 < sum * sum && dist2 > 0;
-      out.active = t;
-      if (p.touching && !t)
-        std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
-      p.touching = t;
-      touching[count] = n;
-      count += t;
-    }
-    for (size_t c = 0; c < count; ++c) {
-      const size_t n = touching[c];
-      Pair& p = pairs_[n];
-      PairForce& out = pair_force_[n];
-      double* hist = pair_history_.data() + n * H;
-      const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
-      const double dist2 = d.squaredNorm(), sum = radius_[p.i] + radius_[p.j];
-      const double dist = std::sqrt(dist2);
-      const int bi = sphere_body_[p.i], bj = sphere_body_[p.j];
-      const Kinematics &A = kin_[bi], &B = kin_[bj];
-      ContactInput in;
-      in.overlap_m = sum - dist;
-      check_overlap(in.overlap_m, std::min(radius_[p.i], radius_[p.j]), bi, bj);
-      in.normal = d / dist;
-      in.radius_eff_m = radius_[p.i] * radius_[p.j] / sum;
-      const double ma = A.mass_kg, mb = B.mass_kg;
-      in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
-      const Eigen::Vector3d pc = pos_[p.i] + in.normal * (radius_[p.i] - 0.5 * in.overlap_m);
-      in.v_rel = (A.v + A.w.cross(pc - A.x)) - (B.v + B.w.cross(pc - B.x));
-      in.w_rel = A.w - B.w;
-      in.friction = law_.particle_friction();
-      in.dt_s = dt_;
-      const ContactLaw::Result r = law_.evaluate(in, hist);
-      out.force = r.force_N;
-      out.torque_i = (pc - A.x).cross(r.force_N) + r.torque_Nm;
-      out.torque_j = (pc - B.x).cross(r.force_N) + r.torque_Nm;
-    }
-  };
-  // Threads only pay off for many pairs: below that, waking them costs more than the pass.
-  if (pairs_.size() < 16384)
-    pass(tbb::blocked_range<size_t>(0, pairs_.size()));
+  const size_t S = slot_sphere_.size();
+  slot_force_.assign(kin_.size(), Eigen::Vector3d::Zero());
+  slot_torque_.assign(kin_.size(), Eigen::Vector3d::Zero());
+  pair_elastic_J_ = 0;
+  const size_t threads =
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  if (threads > 1 && pairs_.size() >= settings_.parallel_min_pairs)
+    pair_pass_threaded();
   else
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, pairs_.size(), 256), pass);
-  // Summed serially in pair order, so the result is the same for any thread count.
-  for (size_t n = 0; n < pairs_.size(); ++n) {
-    const PairForce& f = pair_force_[n];  // zero when not touching: no branch to mispredict
-    Body &A = bodies_[sphere_body_[pairs_[n].i]], &B = bodies_[sphere_body_[pairs_[n].j]];
-    contacts_this_step_ += f.active;
-    A.force += f.force;
-    B.force -= f.force;
-    A.torque += f.torque_i;
-    B.torque -= f.torque_j;
+    pair_pass_serial();
+  // Spatial slots' sums go back to sphere order (scattered stores again); otherwise they are
+  // the bodies' already.
+  if (spatial_slots_) {
+    sphere_force_.resize(pos_.size());
+    sphere_torque_.resize(pos_.size());
+    for (size_t a = 0; a < S; ++a) {
+      sphere_force_[slot_sphere_[a]] = slot_force_[a];
+      sphere_torque_[slot_sphere_[a]] = slot_torque_[a];
+    }
   }
   add_wall_contacts();
   for (const auto& [wi, d] : hand_moves_) work_in_J_ -= 0.5 * walls_[wi].force_N.dot(d);
   hand_moves_.clear();
+  // The pair forces into the bodies, and in the same pass the step's closing half kick (each
+  // body on its own: on threads for many).
+  auto close = [&](size_t i) {
+    Body& b = bodies_[i];
+    if (!spatial_slots_) {
+      b.force += slot_force_[i];
+      b.torque += slot_torque_[i];
+    } else {
+      for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
+        if (sphere_slot_[k] < 0) continue;
+        b.force += sphere_force_[k];
+        b.torque += sphere_torque_[k];
+      }
+    }
+    if (kick_s == 0 || !active_[i] || b.fixed) return true;
+    b.v += kick_s * b.force / b.mass_kg;
+    b.L += kick_s * b.torque;
+    return b.x.allFinite() && b.v.allFinite() && b.L.allFinite();
+  };
+  bool finite = true;
+  if (threaded_bodies()) {
+    finite = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, bodies_.size(), 512), true,
+        [&](const tbb::blocked_range<size_t>& r, bool ok) {
+          for (size_t i = r.begin(); i < r.end(); ++i) ok = close(i) && ok;
+          return ok;
+        },
+        [](bool x, bool y) { return x && y; });
+  } else {
+    for (size_t i = 0; i < bodies_.size(); ++i) finite = close(i) && finite;
+  }
+  if (finite) return;
+  for (size_t i = 0; i < bodies_.size(); ++i) {  // the first one, whatever the threads
+    const Body& b = bodies_[i];
+    if (active_[i] && !b.fixed && (!b.x.allFinite() || !b.v.allFinite() || !b.L.allFinite())) {
+      std::ostringstream m;
+      m << "body " << i << " has a non-finite position or velocity at t = " << time_ << " s";
+      throw DemError(m.str(),
+                     "the simulation blew up: reduce the time step or check the properties");
+    }
+  }
+}
+
+size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
+  // Branch-free: in a dense bed touching and not alternate unpredictably.
+  const int H = law_.history_size();
+  size_t count = 0;
+  for (size_t n = n0; n < n1; ++n) {
+    Pair& p = pairs_[n];
+    const Eigen::Vector3d d = spatial_slots_ ? Eigen::Vector3d(slot_x_[p.b] - slot_x_[p.a])
+                                             : Eigen::Vector3d(pos_[p.j] - pos_[p.i]);
+    const double dist2 = d.squaredNorm(), sum = slot_const_[p.a].r + slot_const_[p.b].r;
+    const bool t = dist2 < sum * sum && dist2 > 0;
+    if (p.touching && !t)  // the contact ended: it forgets its history
+      std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
+    p.touching = t;
+    touching[count] = n;
+    count += t;
+  }
+  return count;
+}
+
+void World::pair_contact(size_t n, PairForce& out) {
+  const Pair& p = pairs_[n];
+  const SlotConst &Ac = slot_const_[p.a], &Bc = slot_const_[p.b];
+  const SlotKin &A = kin_[Ac.kin], &B = kin_[Bc.kin];
+  // The centres: in the slots when those are in space's order, else the spheres' own.
+  const Eigen::Vector3d& xa = spatial_slots_ ? slot_x_[p.a] : pos_[p.i];
+  const Eigen::Vector3d& xb = spatial_slots_ ? slot_x_[p.b] : pos_[p.j];
+  const Eigen::Vector3d d = xb - xa;
+  const double sum = Ac.r + Bc.r;
+  double* hist = pair_history_.data() + n * law_.history_size();
+  const double dist = d.norm();
+  ContactInput in;
+  in.overlap_m = sum - dist;
+  if (in.overlap_m > settings_.max_overlap_fraction * std::min(Ac.r, Bc.r)) {
+    std::ostringstream m;
+    m << "overlap of " << 100 * in.overlap_m / std::min(Ac.r, Bc.r)
+      << " % of a sphere's radius between body " << sphere_body_[p.i] << " and body "
+      << sphere_body_[p.j] << " at t = " << time_ << " s";
+    throw DemError(
+        m.str(),
+        "the time step is too large for the stiffness, the bodies were created overlapping, "
+        "or a wall moves too fast");
+  }
+  in.normal = d / dist;
+  in.radius_eff_m = Ac.r * Bc.r / sum;
+  const double ma = Ac.mass_kg, mb = Bc.mass_kg;
+  in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
+  // The contact point, midway through the overlap, from each body's centre of mass.
+  const Eigen::Vector3d rc = in.normal * (Ac.r - 0.5 * in.overlap_m);
+  const Eigen::Vector3d arm_i = (xa - A.xb) + rc, arm_j = (xb - B.xb) + (rc - d);
+  in.v_rel = (A.v + A.w.cross(arm_i)) - (B.v + B.w.cross(arm_j));
+  in.w_rel = A.w - B.w;
+  in.friction = law_.particle_friction();
+  in.dt_s = dt_;
+  const ContactLaw::Result r = law_.evaluate(in, hist);
+  out.force = r.force_N;
+  out.torque_i = arm_i.cross(r.force_N) + r.torque_Nm;
+  out.torque_j = arm_j.cross(r.force_N) + r.torque_Nm;
+  out.elastic_J =
+      energy_step() ? spring_energy_J(r.force_N, in.normal, in.overlap_m, in.radius_eff_m) : 0.0;
+  out.active = true;
+}
+
+void World::pair_pass_serial() {
+  // Each contact's result goes straight into its two slots, in pair order.
+  PairForce f;
+  size_t touching[kPairChunk];
+  for (size_t n0 = 0; n0 < pairs_.size(); n0 += kPairChunk) {
+    const size_t count = touching_pairs(n0, std::min(n0 + kPairChunk, pairs_.size()), touching);
+    for (size_t c = 0; c < count; ++c) {
+      const size_t n = touching[c];
+      const Pair& p = pairs_[n];
+      pair_contact(n, f);
+      ++contacts_this_step_;
+      const int ia = slot_const_[p.a].kin, ib = slot_const_[p.b].kin;
+      slot_force_[ia] += f.force;
+      slot_force_[ib] -= f.force;
+      slot_torque_[ia] += f.torque_i;
+      slot_torque_[ib] -= f.torque_j;
+      pair_elastic_J_ += f.elastic_J;
+    }
+  }
+}
+
+void World::pair_pass_threaded() {
+  pair_force_.resize(pairs_.size());
+  const size_t chunks = (pairs_.size() + kPairChunk - 1) / kPairChunk;
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, chunks), [&](const tbb::blocked_range<size_t>& r) {
+        size_t touching[kPairChunk];
+        for (size_t chunk = r.begin(); chunk < r.end(); ++chunk) {
+          const size_t n0 = chunk * kPairChunk, n1 = std::min(n0 + kPairChunk, pairs_.size());
+          for (size_t n = n0; n < n1; ++n) pair_force_[n].active = false;
+          const size_t count = touching_pairs(n0, n1, touching);
+          for (size_t c = 0; c < count; ++c) pair_contact(touching[c], pair_force_[touching[c]]);
+        }
+      });
+  // Per accumulator, its pairs in ascending order: the additions the serial pass makes, in its
+  // order.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, slot_force_.size(), 512),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t a = range.begin(); a < range.end(); ++a) {
+                        Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = f;
+                        for (int e = slot_pairs_begin_[a]; e < slot_pairs_begin_[a + 1]; ++e) {
+                          const int m = slot_pairs_[e];
+                          const PairForce& pf = pair_force_[m >= 0 ? m : -m - 1];
+                          if (!pf.active) continue;
+                          if (m >= 0)
+                            f += pf.force, t += pf.torque_i;
+                          else
+                            f -= pf.force, t -= pf.torque_j;
+                        }
+                        slot_force_[a] = f;
+                        slot_torque_[a] = t;
+                      }
+                    });
+  for (const PairForce& pf : pair_force_)
+    if (pf.active) ++contacts_this_step_, pair_elastic_J_ += pf.elastic_J;
 }
 
 void World::add_wall_contacts() {
@@ -679,66 +840,85 @@ void World::add_wall_contacts() {
       it = it->second.step == steps_ ? std::next(it) : wall_history_.erase(it);
 }
 
+double World::drift_body(size_t i) {
+  const double h = 0.5 * dt_;
+  Body& b = bodies_[i];
+  if (active_[i] && b.fixed) {
+    b.x += b.v * dt_;
+    const double ang = b.fixed_omega.norm() * dt_;
+    if (ang > 0)
+      b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, b.fixed_omega.normalized())) * b.q)
+                .normalized();
+  } else if (active_[i]) {
+    // Velocity Verlet: half kick, drift, (forces), half kick. Rotation: the free-body
+    // splitting over dt between the torque half kicks conserves |L| exactly and the energy to
+    // O(dt^2).
+    b.v += h * b.force / b.mass_kg;
+    b.L += h * b.torque;
+    b.x += dt_ * b.v;
+    const Eigen::Vector3d& I = b.principal_moments_kgm2;
+    if (b.L.squaredNorm() == 0) {
+      // not turning: nothing to rotate
+    } else if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) {
+      // Isotropic (a sphere): omega = L / I is constant between kicks, one exact rotation
+      // (the quaternion of a turn by phi about u is (cos phi/2, sin phi/2 u)).
+      const double L = b.L.norm();
+      double sh, ch;
+      sin_cos(0.5 * dt_ * L / I[0], sh, ch);
+      const Eigen::Vector3d u = (sh / L) * b.L;
+      b.q = (Eigen::Quaterniond(ch, u.x(), u.y(), u.z()) * b.q).normalized();
+    } else {
+      Eigen::Vector3d Lb = b.q.conjugate() * b.L;
+      const Eigen::Vector3d inv_I = I.cwiseInverse();
+      rotate_about(b.q, Lb, inv_I, 0, h);
+      rotate_about(b.q, Lb, inv_I, 1, h);
+      rotate_about(b.q, Lb, inv_I, 2, dt_);
+      rotate_about(b.q, Lb, inv_I, 1, h);
+      rotate_about(b.q, Lb, inv_I, 0, h);
+      b.q.normalize();
+    }
+  }
+  // The body's spheres and what the force pass needs of it, in the same pass.
+  place_spheres(b);
+  double worst = 0;
+  if (active_[i])
+    for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
+      worst = std::max(worst, (pos_[k] - pos_at_build_[k]).squaredNorm());
+  load_body(i);
+  return worst;
+}
+
+bool World::threaded_bodies() const {
+  return bodies_.size() >= kParallelMinBodies &&
+         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1;
+}
+
 void World::step() {
   if (!started_) start();
   const double h = 0.5 * dt_;
-  double worst = 0;  // the largest squared sphere travel since the neighbour list was built
-  for (size_t i = 0; i < bodies_.size(); ++i) {
-    Body& b = bodies_[i];
-    if (active_[i] && b.fixed) {
-      b.x += b.v * dt_;
-      const double ang = b.fixed_omega.norm() * dt_;
-      if (ang > 0)
-        b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, b.fixed_omega.normalized())) * b.q)
-                  .normalized();
-    } else if (active_[i]) {
-      // Velocity Verlet: half kick, drift, (forces), half kick. Rotation: the free-body
-      // splitting over dt between the torque half kicks conserves |L| exactly and the energy to
-      // O(dt^2).
-      b.v += h * b.force / b.mass_kg;
-      b.L += h * b.torque;
-      b.x += dt_ * b.v;
-      const Eigen::Vector3d& I = b.principal_moments_kgm2;
-      if (b.L.squaredNorm() == 0) {
-        // not turning: nothing to rotate
-      } else if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) {
-        // Isotropic (a sphere): omega = L / I is constant between kicks, one exact rotation.
-        const Eigen::Vector3d w = b.L / I[0];
-        b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(w.norm() * dt_, w.normalized())) * b.q)
-                  .normalized();
-      } else {
-        Eigen::Vector3d Lb = b.q.conjugate() * b.L;
-        const Eigen::Vector3d inv_I = I.cwiseInverse();
-        rotate_about(b.q, Lb, inv_I, 0, h);
-        rotate_about(b.q, Lb, inv_I, 1, h);
-        rotate_about(b.q, Lb, inv_I, 2, dt_);
-        rotate_about(b.q, Lb, inv_I, 1, h);
-        rotate_about(b.q, Lb, inv_I, 0, h);
-        b.q.normalize();
-      }
-    }
-    // The body's spheres, in the same pass.
-    place_spheres(b);
-    if (active_[i])
-      for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
-        worst = std::max(worst, (pos_[k] - pos_at_build_[k]).squaredNorm());
+  // The largest squared sphere travel since the neighbour list was built (a maximum: the same
+  // in any order, so the bodies may move on threads).
+  double worst = 0;
+  size_bodies_arrays();
+  if (threaded_bodies()) {
+    worst = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, bodies_.size(), 512), 0.0,
+        [&](const tbb::blocked_range<size_t>& r, double w) {
+          for (size_t i = r.begin(); i < r.end(); ++i) w = std::max(w, drift_body(i));
+          return w;
+        },
+        [](double x, double y) { return std::max(x, y); });
+  } else {
+    for (size_t i = 0; i < bodies_.size(); ++i) worst = std::max(worst, drift_body(i));
   }
   time_ += dt_;
   ++steps_;
-  if (std::sqrt(worst) + wall_travel_m() > 0.5 * skin_) rebuild_neighbours();
-  compute_forces();
-  for (size_t i = 0; i < bodies_.size(); ++i) {
-    Body& b = bodies_[i];
-    if (!active_[i] || b.fixed) continue;
-    b.v += h * b.force / b.mass_kg;
-    b.L += h * b.torque;
-    if (!b.x.allFinite() || !b.v.allFinite() || !b.L.allFinite()) {
-      std::ostringstream m;
-      m << "body " << i << " has a non-finite position or velocity at t = " << time_ << " s";
-      throw DemError(m.str(),
-                     "the simulation blew up: reduce the time step or check the properties");
-    }
+  bool loaded = true;
+  if (std::sqrt(worst) + wall_travel_m() > 0.5 * skin_) {
+    rebuild_neighbours();  // new slots: the bodies are loaded again
+    loaded = false;
   }
+  compute_forces(h, loaded);
   // Work done on the others by bodies moving with a prescribed velocity.
   for (size_t i = 0; i < bodies_.size() && has_fixed_; ++i) {
     const Body& b = bodies_[i];
@@ -768,18 +948,7 @@ double World::spring_energy_J(const Eigen::Vector3d& f, const Eigen::Vector3d& n
   return 0.4 * fn * overlap_m + (k > 0 ? 0.4 * ft2 / k : 0.0);
 }
 
-double World::elastic_energy_J() const {
-  double e = wall_elastic_J_;
-  for (size_t n = 0; n < pairs_.size() && n < pair_force_.size(); ++n) {
-    const Pair& p = pairs_[n];
-    if (!p.touching || !pair_force_[n].active) continue;
-    const Eigen::Vector3d d = pos_[p.j] - pos_[p.i];
-    const double dist = d.norm(), ri = radius_[p.i], rj = radius_[p.j];
-    if (!(dist > 0) || dist >= ri + rj) continue;
-    e += spring_energy_J(pair_force_[n].force, d / dist, ri + rj - dist, ri * rj / (ri + rj));
-  }
-  return e;
-}
+double World::elastic_energy_J() const { return wall_elastic_J_ + pair_elastic_J_; }
 
 void World::check_energy() {
   // The contacts' springs count with gravity's potential: a bed unloaded (a clump removed, a
@@ -846,6 +1015,8 @@ World::State World::save_state() const {
   std::sort(s.wall_history.begin(), s.wall_history.end());
   s.time_s = time_;
   s.steps = steps_;
+  s.time_at_build_s = time_at_build_;
+  s.positions_at_build_m = pos_at_build_;
   return s;
 }
 
@@ -860,9 +1031,18 @@ void World::load_state(const State& s) {
   energy_started_ = false;
   time_ = s.time_s;
   steps_ = s.steps;
-  update_sphere_positions();
   pairs_.clear();
-  rebuild_neighbours();
+  if (s.positions_at_build_m.size() == pos_.size()) {
+    // The neighbour list as the uninterrupted run built it, from the positions it had then.
+    pos_ = s.positions_at_build_m;
+    time_ = s.time_at_build_s;
+    rebuild_neighbours();
+    time_ = s.time_s;
+  } else {
+    update_sphere_positions();
+    rebuild_neighbours();
+  }
+  update_sphere_positions();
   std::unordered_map<uint64_t, const std::vector<double>*> hist;
   for (const auto& [ij, h] : s.pair_history) hist[pair_key(ij[0], ij[1])] = &h;
   const int H = law_.history_size();

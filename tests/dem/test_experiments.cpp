@@ -174,12 +174,19 @@ TEST(Experiments, BadPropertiesAndAnEmptyLibraryAreClearErrors) {
 
 TEST(Experiments, AWiderHopperOpeningDischargesFasterAndLeavesLessBehind) {
   // A reduced hopper keeps the particles' size, so its openings are fewer particle diameters
-  // wide than the study's and jam sooner; the order of the openings is what must hold.
+  // wide than the study's and jam sooner. At 200 clumps the two narrower ones jam early most of
+  // the time (four seeds: 0.69 +- 1.39 and 2.32 +- 1.50 kg/s, 7.96 and 7.52 of about 8 kg left;
+  // the widest 8.8 +- 2.0 kg/s, 1.6 kg left), so which of those two jams first is chance in one
+  // bed; the widest opening discharging faster and leaving less than both is not.
   const auto r = run("hopper", props(), 200);
-  EXPECT_GT(r.scalar("discharge_rate_0.40_m_kg_s"), r.scalar("discharge_rate_0.25_m_kg_s"));
-  EXPECT_GE(r.scalar("discharge_rate_0.25_m_kg_s"), r.scalar("discharge_rate_0.15_m_kg_s"));
-  EXPECT_LT(r.scalar("residual_mass_0.40_m_kg"), r.scalar("residual_mass_0.25_m_kg"));
-  EXPECT_LE(r.scalar("residual_mass_0.25_m_kg"), r.scalar("residual_mass_0.15_m_kg"));
+  for (const char* narrow : {"0.25", "0.15"}) {
+    EXPECT_GT(r.scalar("discharge_rate_0.40_m_kg_s"),
+              r.scalar(std::string("discharge_rate_") + narrow + "_m_kg_s"))
+        << narrow;
+    EXPECT_LT(r.scalar("residual_mass_0.40_m_kg"),
+              r.scalar(std::string("residual_mass_") + narrow + "_m_kg"))
+        << narrow;
+  }
 }
 
 namespace {

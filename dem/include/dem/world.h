@@ -26,21 +26,22 @@ struct BodySpec {
 };
 
 // The body as integrated: centre of mass, principal frame, angular momentum.
+// (What every step reads comes first, so a step touches fewer cache lines of it.)
 struct Body {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // principal frame -> world
   double mass_kg = 0;
   Eigen::Vector3d principal_moments_kgm2 = Eigen::Vector3d::Ones();
   Eigen::Vector3d x = Eigen::Vector3d::Zero();  // centre of mass, world
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // principal frame -> world
-  Eigen::Vector3d L = Eigen::Vector3d::Zero();            // angular momentum, world
+  Eigen::Vector3d L = Eigen::Vector3d::Zero();  // angular momentum, world
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
+  int first_sphere = 0, sphere_count = 0;
+  bool fixed = false;  // moves with its given velocities, no forces act
   // Own frame of the spec relative to the principal frame, to report the user's orientation and
   // frame origin: own = principal * q_own, origin offset in principal coordinates.
   Eigen::Quaterniond q_own = Eigen::Quaterniond::Identity();
   Eigen::Vector3d own_origin_principal = Eigen::Vector3d::Zero();
-  int first_sphere = 0, sphere_count = 0;
   double bounding_radius_m = 0;  // from the centre of mass to the farthest sphere surface
-  bool fixed = false;
   Eigen::Vector3d fixed_omega = Eigen::Vector3d::Zero();
 
   Eigen::Vector3d omega() const;  // world angular velocity from L
@@ -80,6 +81,12 @@ struct WorldSettings {
   double safety_factor = 0.2;
   double skin_m = 0;                  // 0: 0.2 x the largest sphere radius
   double max_overlap_fraction = 0.5;  // blow-up detector: overlap / radius
+  // The pair pass runs on threads only for at least this many pairs: below, waking them costs
+  // more than the pass. The result is the same either way, bit for bit.
+  size_t parallel_min_pairs = 16384;
+  // The pair pass reads the spheres in space's order (cell by cell) from this many spheres on,
+  // when they have at least two pairs each; the result is the same either way, bit for bit.
+  size_t spatial_min_spheres = 4096;
 };
 
 class World {
@@ -130,20 +137,55 @@ class World {
 
  private:
   struct Pair {
-    int i, j;  // spheres, i < j, different bodies
+    int i, j;  // spheres, i < j, different bodies: the key and direction of the history
+    int a, b;  // the slots of i and j
     bool touching = false;
   };
-  // Results of one contact, summed into the bodies in a fixed order after the parallel pass, so
-  // the forces do not depend on the number of threads.
+  // What the pair pass reads, in slots: the spheres in the spatial order of the last rebuild
+  // (cell by cell, in a large dense packing) or in their own order. Each step writes the sphere
+  // centres into their slots, and the kinematics of their bodies: per slot in space's order, so
+  // a pair's two spheres are near each other in memory, else per body.
+  struct SlotKin {
+    Eigen::Vector3d xb, v, w;  // the body's centre of mass, velocity and angular velocity
+  };
+  // What does not change between rebuilds, per slot: radius, the body's mass (infinity for one
+  // moving with prescribed velocity), and where its kinematics are in kin_.
+  struct SlotConst {
+    double r, mass_kg;
+    int kin;
+  };
+  // The threaded pass stores each contact's result; they are then summed per slot in pair order,
+  // the order in which the serial pass adds them, so the forces do not depend on the threads.
   struct PairForce {
     Eigen::Vector3d force, torque_i, torque_j;
+    double elastic_J;
     bool active;
   };
+  // Which of pairs [n0, n1) touch (their indices into `touching`, returns how many); those that
+  // stopped touching forget their history.
+  static constexpr size_t kPairChunk = 256;
+  size_t touching_pairs(size_t n0, size_t n1, size_t* touching);
+  // One touching contact: its force on i, the torques on i and j about their centres of mass and
+  // (on energy-check steps) the energy its springs hold.
+  void pair_contact(size_t n, PairForce& out);
+  void pair_pass_serial();
+  void pair_pass_threaded();
   void place_spheres(const Body& b);  // its spheres' world positions into pos_
   void update_sphere_positions();
   double wall_travel_m() const;
   void rebuild_neighbours();
-  void compute_forces();
+  // The forces of this step; with kick_s > 0 also the half kick that closes the step.
+  // bodies_loaded: load_body has run for every body since the last rebuild.
+  void compute_forces(double kick_s = 0, bool bodies_loaded = false);
+  void size_bodies_arrays();
+  // One body's drift (and rotation), its spheres placed and loaded; returns its spheres' largest
+  // squared travel since the neighbour list was built.
+  double drift_body(size_t i);
+  // The per-body passes run on threads for this many bodies (each body is on its own there, so
+  // the result does not depend on it).
+  static constexpr size_t kParallelMinBodies = 4096;
+  bool threaded_bodies() const;
+  void load_body(size_t i);
   void add_wall_contacts();
   Eigen::Vector3d wall_point_velocity(const Wall& w, const Eigen::Vector3d& x) const;
   void wall_pose(const Wall& w, Eigen::Matrix3d& R, Eigen::Vector3d& t) const;
@@ -158,16 +200,22 @@ class World {
   std::vector<int> sphere_body_;
   std::vector<Eigen::Vector3d> pos_, pos_at_build_;
   std::vector<Pair> pairs_;
-  std::vector<double> pair_history_;  // law_.history_size() per pair, in pair order
-  std::vector<PairForce> pair_force_;
+  std::vector<double> pair_history_;            // law_.history_size() per pair, in pair order
+  std::vector<PairForce> pair_force_;           // the threaded pass only
+  std::vector<int> slot_sphere_, sphere_slot_;  // slot -> sphere; sphere -> slot (-1: inactive)
+  std::vector<Eigen::Vector3d> slot_x_;         // sphere centres, world (spatial slots only)
+  std::vector<SlotKin> kin_;                    // per slot (spatial slots), else per body
+  std::vector<SlotConst> slot_const_;
+  bool spatial_slots_ = false;  // slots cell by cell (else in the spheres' own order)
+  // The pair forces summed where the kinematics are (kin_'s index: per slot, or per body), and
+  // spatial slots' sums put back in sphere order.
+  std::vector<Eigen::Vector3d> slot_force_, slot_torque_;
+  std::vector<Eigen::Vector3d> sphere_force_, sphere_torque_;
+  // Per accumulator, its pairs in ascending order: n where it is i's, -n - 1 where it is j's.
+  std::vector<int> slot_pairs_begin_, slot_pairs_;
+  double pair_elastic_J_ = 0;  // the pair contacts' springs, on energy-check steps
   std::vector<std::array<Eigen::Vector3d, 3>> moved_triangles_;  // a moving wall, this step
   std::vector<Eigen::Vector3d> omega_;  // angular velocities of this step's force pass
-  // What the pair pass reads of each body, packed (a Body is several cache lines).
-  struct Kinematics {
-    Eigen::Vector3d x, v, w;
-    double mass_kg;  // infinity for a body moving with prescribed velocity
-  };
-  std::vector<Kinematics> kin_;
   struct WallContact {
     std::vector<double> history;
     int64_t step = -1;  // the last step it touched (none yet)
@@ -218,6 +266,11 @@ struct World::State {
   std::vector<std::pair<uint64_t, std::vector<double>>> wall_history;
   double time_s = 0;
   int64_t steps = 0;
+  // Where the spheres were when the neighbour list was last built: the pairs' order, and so the
+  // order in which forces are summed, follows from them, and a resumed run must sum as the
+  // uninterrupted run does.
+  double time_at_build_s = 0;
+  std::vector<Eigen::Vector3d> positions_at_build_m;
 };
 
 }  // namespace dem

@@ -1,0 +1,101 @@
+// The pair pass's two ways (straight into the slots; on threads, stored and summed per slot) and
+// a resumed run add the same forces in the same order: the results agree bit for bit. The slots
+// are put in space's order here whenever the pile is dense, as large beds have them.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cstring>
+
+#include "dem_support.h"
+
+namespace {
+
+// A pile of three-sphere clumps and lone spheres settling in a box: dense enough for the slots
+// to go cell by cell once it has fallen, sparse at the start.
+void build(dem::World& w) {
+  int n = 0;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i, ++n) {
+        const Eigen::Vector3d at(0.008 + 0.011 * i + 1e-4 * (n % 3), 0.008 + 0.011 * j,
+                                 0.008 + 0.012 * k);
+        std::vector<clumplib::Sphere> s = {{Eigen::Vector3d::Zero(), 0.005}};
+        if (n % 2)
+          s = {{Eigen::Vector3d(-0.002, 0, 0), 0.004},
+               {Eigen::Vector3d(0.002, 0, 0), 0.004},
+               {Eigen::Vector3d(0, 0.002, 0.001), 0.003}};
+        auto b = dem::sphere_body(s, 2610, at);
+        b.angular_velocity_rad_s = Eigen::Vector3d(n % 5, 1, -(n % 3));
+        w.add_body(b);
+      }
+  w.add_wall(testdem::floor_plane(0.5));
+  for (int a = 0; a < 2; ++a)
+    for (double side : {0.0, 0.062}) {
+      dem::Wall s;
+      s.point_m = Eigen::Vector3d::Zero();
+      s.point_m[a] = side;
+      s.normal = Eigen::Vector3d::Zero();
+      s.normal[a] = side == 0 ? 1 : -1;
+      s.friction = 0.3;
+      w.add_wall(s);
+    }
+}
+
+dem::Params law() {
+  return testdem::contact({{"normal", "linear"},
+                           {"kn_N_m", 2e4},
+                           {"ks_N_m", 2e4},
+                           {"damping_ratio", 0.2},
+                           {"friction", 0.5}});
+}
+
+bool same_bits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+}
+
+void expect_identical(const dem::World& a, const dem::World& b) {
+  ASSERT_EQ(a.bodies().size(), b.bodies().size());
+  for (size_t i = 0; i < a.bodies().size(); ++i) {
+    const dem::Body &x = a.bodies()[i], &y = b.bodies()[i];
+    EXPECT_TRUE(same_bits(x.x, y.x) && same_bits(x.v, y.v) && same_bits(x.L, y.L) &&
+                x.q.coeffs() == y.q.coeffs())
+        << "body " << i;
+  }
+}
+
+}  // namespace
+
+TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
+  dem::WorldSettings s = testdem::settings(2e-5);
+  s.parallel_min_pairs = 0;   // threads on every pair pass when there are threads
+  s.spatial_min_spheres = 0;  // and the slots in space's order once the pile is dense
+  dem::World one(dem::ContactLaw::from_params(law()), s),
+      two(dem::ContactLaw::from_params(law()), s);
+  build(one);
+  build(two);
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    one.run_until(0.15);
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    two.run_until(0.15);
+  }
+  EXPECT_GT(one.contact_count(), one.bodies().size());  // a settled pile, not a free fall
+  expect_identical(one, two);
+}
+
+TEST(PairPass, AWorldResumedFromItsStateContinuesBitForBit) {
+  dem::WorldSettings s = testdem::settings(2e-5);
+  s.spatial_min_spheres = 0;
+  dem::World whole(dem::ContactLaw::from_params(law()), s);
+  build(whole);
+  whole.run_until(0.05);
+  const dem::World::State saved = whole.save_state();
+  whole.run_until(0.15);
+  dem::World resumed(dem::ContactLaw::from_params(law()), s);
+  build(resumed);
+  resumed.load_state(saved);
+  resumed.run_until(0.15);
+  expect_identical(whole, resumed);
+}
