@@ -351,12 +351,11 @@ void World::rebuild_neighbours() {
   // step, which a sparse packing (a pour) or a small one does not repay: there the slots keep
   // the spheres' own order.
   const int slots = head[ncell];
-  spatial_slots_ = static_cast<size_t>(slots) >= settings_.spatial_min_spheres &&
-                   pairs_.size() >= 2 * static_cast<size_t>(slots);
-  const bool spatial = spatial_slots_;
+  const bool spatial = static_cast<size_t>(slots) >= settings_.spatial_min_spheres &&
+                       pairs_.size() >= 2 * static_cast<size_t>(slots);
+  spatial_slots_ = spatial;
   slot_sphere_.assign(order.begin(), order.begin() + slots);
   if (!spatial) std::sort(slot_sphere_.begin(), slot_sphere_.end());
-  sphere_slot_.assign(n, -1);
   slot_const_.resize(slots);
   for (int a = 0; a < slots; ++a) {
     const int k = slot_sphere_[a];
@@ -380,7 +379,7 @@ void World::rebuild_neighbours() {
     std::copy(old_history.begin() + it->second, old_history.begin() + it->second + H,
               pair_history_.begin() + n * H);
   }
-  // Each slot's pairs, ascending, for the threaded pass's sums.
+  // Each accumulator's pairs, ascending, for the threaded pass's sums.
   const int accumulators = spatial ? slots : static_cast<int>(bodies_.size());
   slot_pairs_begin_.assign(accumulators + 1, 0);
   for (const Pair& p : pairs_)
@@ -482,13 +481,16 @@ void World::load_body(size_t i) {
   b.force = b.mass_kg * settings_.gravity_m_s2;
   b.torque.setZero();
   omega_[i] = b.omega();
+  if (!spatial_slots_) {
+    kin_[i] = {b.x, b.v, omega_[i]};
+    return;
+  }
   for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
     const int a = sphere_slot_[k];
-    if (a < 0 || !spatial_slots_) continue;
+    if (a < 0) continue;
     slot_x_[a] = pos_[k];
     kin_[a] = {b.x, b.v, omega_[i]};
   }
-  if (!spatial_slots_) kin_[i] = {b.x, b.v, omega_[i]};
 }
 
 void World::compute_forces(double kick_s, bool bodies_loaded) {
@@ -520,9 +522,7 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
   slot_force_.assign(kin_.size(), Eigen::Vector3d::Zero());
   slot_torque_.assign(kin_.size(), Eigen::Vector3d::Zero());
   pair_elastic_J_ = 0;
-  const size_t threads =
-      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-  if (threads > 1 && pairs_.size() >= settings_.parallel_min_pairs)
+  if (threads_allowed() > 1 && pairs_.size() >= settings_.parallel_min_pairs)
     pair_pass_threaded();
   else
     pair_pass_serial();
@@ -888,9 +888,12 @@ double World::drift_body(size_t i) {
   return worst;
 }
 
+size_t World::threads_allowed() {
+  return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+}
+
 bool World::threaded_bodies() const {
-  return bodies_.size() >= kParallelMinBodies &&
-         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1;
+  return bodies_.size() >= kParallelMinBodies && threads_allowed() > 1;
 }
 
 void World::step() {
@@ -1038,11 +1041,11 @@ void World::load_state(const State& s) {
     time_ = s.time_at_build_s;
     rebuild_neighbours();
     time_ = s.time_s;
+    update_sphere_positions();
   } else {
     update_sphere_positions();
     rebuild_neighbours();
   }
-  update_sphere_positions();
   std::unordered_map<uint64_t, const std::vector<double>*> hist;
   for (const auto& [ij, h] : s.pair_history) hist[pair_key(ij[0], ij[1])] = &h;
   const int H = law_.history_size();

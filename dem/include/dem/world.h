@@ -142,9 +142,10 @@ class World {
     bool touching = false;
   };
   // What the pair pass reads, in slots: the spheres in the spatial order of the last rebuild
-  // (cell by cell, in a large dense packing) or in their own order. Each step writes the sphere
-  // centres into their slots, and the kinematics of their bodies: per slot in space's order, so
-  // a pair's two spheres are near each other in memory, else per body.
+  // (cell by cell, in a large dense packing) or in their own order. In space's order each step
+  // writes the sphere centres and their bodies' kinematics into the slots, so a pair's two
+  // spheres are near each other in memory; in their own order the pass reads the centres where
+  // they are and the kinematics per body.
   struct SlotKin {
     Eigen::Vector3d xb, v, w;  // the body's centre of mass, velocity and angular velocity
   };
@@ -154,8 +155,8 @@ class World {
     double r, mass_kg;
     int kin;
   };
-  // The threaded pass stores each contact's result; they are then summed per slot in pair order,
-  // the order in which the serial pass adds them, so the forces do not depend on the threads.
+  // The threaded pass stores each contact's result; they are then summed per accumulator in pair
+  // order, the order in which the serial pass adds them, so the forces do not depend on threads.
   struct PairForce {
     Eigen::Vector3d force, torque_i, torque_j;
     double elastic_J;
@@ -185,6 +186,7 @@ class World {
   // the result does not depend on it).
   static constexpr size_t kParallelMinBodies = 4096;
   bool threaded_bodies() const;
+  static size_t threads_allowed();  // TBB's current limit
   void load_body(size_t i);
   void add_wall_contacts();
   Eigen::Vector3d wall_point_velocity(const Wall& w, const Eigen::Vector3d& x) const;
