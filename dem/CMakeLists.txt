@@ -25,6 +25,7 @@ add_library(dem STATIC
   src/experiments/roll_off.cpp
   src/experiments/tunnel.cpp
   src/tunnel_visibility.cpp
+  src/pile_angle.cpp
   src/calibration/microproperties.cpp
   src/calibration/measured.cpp
   src/calibration/virtual_lab.cpp

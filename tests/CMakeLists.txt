@@ -9,8 +9,15 @@ else()
   set(ROCKCLUMP_TEST_TIMEOUT 1200)
 endif()
 
+# rockclump_test(NAME [COST C] SOURCES...): COST starts the target's tests before cheaper ones
+# (ctest runs higher costs first, and a clean checkout has no timings of its own), so the
+# minutes-long lab tests do not run alone at the end.
 function(rockclump_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "" ${ARGN})
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE GTest::gtest_main meshio shapefit clumplib dem nlohmann_json::nlohmann_json TBB::tbb)
   target_compile_definitions(${name} PRIVATE
@@ -18,7 +25,8 @@ function(rockclump_test name)
     ROCKCLUMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROCKCLUMP_EXE="$<TARGET_FILE:rockclump>")
   add_dependencies(${name} rockclump)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${ROCKCLUMP_TEST_TIMEOUT})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+    PROPERTIES TIMEOUT ${ROCKCLUMP_TEST_TIMEOUT} COST ${ARG_COST})
 endfunction()
 
 rockclump_test(test_meshio
@@ -49,7 +57,7 @@ rockclump_test(test_clumplib
   clumplib/test_point_masses.cpp
   clumplib/test_export_library.cpp
   clumplib/test_povray_scene.cpp)
-rockclump_test(test_tools
+rockclump_test(test_tools COST 50
   tools/test_inspect_cli.cpp
   tools/test_fit_cli.cpp
   tools/test_simulate_cli.cpp
@@ -68,8 +76,9 @@ rockclump_test(test_dem
   dem/test_solver_errors.cpp
   dem/test_wall_lists.cpp
   dem/test_tube_wall.cpp
-  dem/test_tunnel_visibility.cpp)
-rockclump_test(test_experiments dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)
+  dem/test_tunnel_visibility.cpp
+  dem/test_pile_angle.cpp)
+rockclump_test(test_experiments COST 100 dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)
 target_include_directories(test_experiments PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 rockclump_test(test_calibration dem/test_calibration.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp

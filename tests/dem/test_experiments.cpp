@@ -85,15 +85,12 @@ TEST(Experiments, UncorrectedMassMakesBulkDensityGrowWithSpheresPerClumpButTheMe
 }
 
 TEST(Experiments, TheAngleOfReposeRisesWithFriction) {
-  // At 200 clumps only a few dozen stay on the platform, and the angle scatters from seed to
-  // seed as much as the effect: with the default rocks' clumps, friction 0.2 gave
-  // 22.0 +- 3.3 deg and 0.9 gave 25.0 +- 9.7 deg over three seeds, and one seed put 0.9 at
-  // 15.4 deg below 0.2 at 25.0. So this runs only with ROCKCLUMP_LONG_TESTS set, on the mean of
-  // six seeds each (not yet measured to pass).
-  if (!std::getenv("ROCKCLUMP_LONG_TESTS"))
-    GTEST_SKIP() << "a pile of 200 clumps needs six seeds: set ROCKCLUMP_LONG_TESTS=1";
-  const double low = run("repose", props({{"contact.friction", 0.2}}), 200, 6).scalar("angle_deg");
-  const double high = run("repose", props({{"contact.friction", 0.9}}), 200, 6).scalar("angle_deg");
+  // The study's Fig. 6. At 200 clumps a few dozen stay on the platform, so one pile's angle
+  // scatters by several degrees from seed to seed: measured over four seeds, friction 0.1 gave
+  // 22.6 +- 1.3 deg and 0.9 gave 35.9 +- 4.3 deg (39.3 at full size). The means of three seeds
+  // differ by 13 deg with a standard error of about 2.6; a rise of 4 deg is asked for.
+  const double low = run("repose", props({{"contact.friction", 0.1}}), 200, 3).scalar("angle_deg");
+  const double high = run("repose", props({{"contact.friction", 0.9}}), 200, 3).scalar("angle_deg");
   EXPECT_GT(high, low + 4) << low << " " << high;
 }
 
