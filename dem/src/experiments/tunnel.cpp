@@ -187,10 +187,20 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   // (docs/experiments.md).
   constexpr double kTubeFriction = 0.0;
   int tube = -1, outer = -1;
-  if (su.method == "tube") {
+  // The study placed the layered bed's tube "directly beneath the middle layer, during the
+  // construction of the bed" (sec. 5.1.3): laid on the levelled bottom layer, not poured around.
+  // So that tube comes later (lay_tube); the other beds are poured around a standing tube, which
+  // leaves the shadow of a void under a horizontal one, as under a tube in the lab.
+  const bool laid_tube = su.method == "tube" && su.bed == "layered";
+  double tube_centre_m = kTubeCentre_m;
+  auto add_horizontal_tube = [&](double z) {
+    tube_centre_m = z;
+    tube = w.add_wall(tube_wall("tube", Eigen::Vector3d(0, Ly / 2, z), Eigen::Vector3d::UnitX(), R,
+                                -0.05, Lx + 0.05, kTubeFriction));
+  };
+  if (su.method == "tube" && !laid_tube) {
     if (horizontal)
-      tube = w.add_wall(tube_wall("tube", Eigen::Vector3d(0, Ly / 2, kTubeCentre_m),
-                                  Eigen::Vector3d::UnitX(), R, -0.05, Lx + 0.05, kTubeFriction));
+      add_horizontal_tube(kTubeCentre_m);
     else
       tube = w.add_wall(
           tube_wall("tube", centre, Eigen::Vector3d::UnitZ(), R, 0, wall_top, kTubeFriction));
@@ -204,7 +214,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
 
   // Pours clumps of one size up to about height `top` (counted from their volume), settles and
   // strikes off the clumps whose centres lie above `strike`.
-  const double tube_top = tube >= 0 && horizontal ? kTubeCentre_m + R : 0.0;
+  const double tube_top = tube >= 0 && horizontal ? tube_centre_m + R : 0.0;
   uint64_t layer_seed = seed;
   using Spheres = std::vector<std::pair<Eigen::Vector3d, double>>;
   auto layer = [&](double size_scale, double from, double top, double strike, double area_m2,
@@ -245,10 +255,25 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   const double r_eq = d_eq / 2;
   if (su.bed == "real" || su.bed == "scaled") {
     layer(su.bed == "scaled" ? kScaled : 1.0, 0, H, H, area, clear_of_tube);
+  } else if (su.bed == "layered" && laid_tube) {
+    // The bottom layer, levelled about the tube's bottom (its clumps' tops, not their centres);
+    // the tube is laid on its highest sphere under the tube's line, clear of every sphere, and the
+    // scaled clumps of the middle layer are poured onto the tube and the bed beside it.
+    const double h0 = kTubeCentre_m - R;
+    layer(1.0, 0, h0, h0 - r_eq / 2, area, clear_of_tube);
+    double z = R;
+    for (size_t k = 0; k < w.sphere_count(); ++k) {
+      if (!w.body_active(w.sphere_body(k))) continue;
+      const Eigen::Vector3d x = w.sphere_position(k);
+      const double reach = R + w.sphere_radius(k), dy = x.y() - Ly / 2;
+      if (std::abs(dy) < reach) z = std::max(z, x.z() + std::sqrt(reach * reach - dy * dy));
+    }
+    add_horizontal_tube(z + 0.0005);
+    const double h1 = tube_centre_m + R;
+    layer(kScaled, h1, h1 + kLayer_m, h1 + kLayer_m, area, clear_of_tube);
+    layer(1.0, h1 + kLayer_m, h1 + 2 * kLayer_m, h1 + 2 * kLayer_m, area, clear_of_tube);
   } else if (su.bed == "layered") {
-    // The bottom layer reaches the tube's top (its clumps' tops, not their centres), so the
-    // scaled clumps of the middle layer rest on the tube.
-    const double h1 = su.method == "tube" ? kTubeCentre_m + R : kLayer_m;
+    const double h1 = kLayer_m;
     layer(1.0, 0, h1, h1 - r_eq / 2, area, clear_of_tube);
     layer(kScaled, h1, h1 + kLayer_m, h1 + kLayer_m, area, clear_of_tube);
     layer(1.0, h1 + kLayer_m, h1 + 2 * kLayer_m, h1 + 2 * kLayer_m, area, clear_of_tube);
@@ -276,7 +301,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     sec.disc = true;
     sec.radius = R;
     sec.uc = horizontal ? Ly / 2 : centre.x();
-    sec.vc = horizontal ? kTubeCentre_m : centre.y();
+    sec.vc = horizontal ? tube_centre_m : centre.y();
     const double f0 = tunnel_free_fraction(w, sec);
     if (o.progress) o.progress("withdrawing the tube at t = " + std::to_string(w.time_s()) + " s");
     withdraw(run, tube, horizontal ? Lx + 0.1 : surface_height_m(w) + 0.02);
@@ -338,6 +363,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     }
     r.scalars.push_back({"stable_steps", stable});
   }
+  if (su.method == "tube" && horizontal) r.scalars.push_back({"tube_centre_m", tube_centre_m});
   r.scalars.push_back({"box_length_m", horizontal ? Lx : H});
   r.scalars.push_back({"box_width_m", Ly});
   r.curves.push_back(curve);
