@@ -36,6 +36,26 @@ TEST(ExperimentCli, TheSlidingTesterPrintsJsonAndWritesItsResult) {
   EXPECT_TRUE(std::filesystem::exists(d.file("out/wall_friction_seed1.vtk")));
 }
 
+TEST(ExperimentCli, TwoSeedsAreTheMeanOfTheFirstSeedAndTheSecond) {
+  // --first-seed S runs seeds S, S + 1, ...: seeds added later, or run side by side, are the
+  // same runs as one run over all of them.
+  testshapes::TempDir d;
+  const std::string lib = library(d), props = d.write("props.json", kProps);
+  auto mu = [&](const std::string& args) {
+    const auto r = testshapes::run_rockclump("experiment wall-friction --library '" + lib +
+                                             "' --props '" + props + "' --json " + args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out)["friction_coefficient"].get<double>();
+  };
+  const double first = mu(""), second = mu("--first-seed 2"), both = mu("--seeds 2");
+  EXPECT_NE(first, second);  // nine other clumps on the plate
+  EXPECT_NEAR(both, (first + second) / 2, 1e-12);
+  const auto bad = testshapes::run_rockclump("experiment wall-friction --library '" + lib +
+                                             "' --props '" + props + "' --first-seed 0");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "error: --first-seed: must be at least 1 (e.g. 3)\n");
+}
+
 TEST(ExperimentCli, BadPropertiesGetOneErrorLineNamingTheKey) {
   testshapes::TempDir d;
   const std::string lib = library(d);

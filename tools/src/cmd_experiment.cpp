@@ -1,5 +1,6 @@
-// rockclump experiment NAME --library LIB --props PROPS [--particles N] [--seeds K] [--json]
-//   [-o DIR]: one of the study's lab tests on the built-in solver (docs/experiments.md).
+// rockclump experiment NAME --library LIB --props PROPS [--particles N] [--seeds K] [--first-seed
+// S]
+//   [--json] [-o DIR]: one of the study's lab tests on the built-in solver (docs/experiments.md).
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -32,6 +33,7 @@ Runner add_experiment(CLI::App& app) {
   struct Args {
     std::string name, library, props, out;
     int particles = 0, seeds = 1;
+    int64_t first_seed = 1;
     bool json = false;
     std::vector<std::string> settings;
   };
@@ -44,6 +46,9 @@ Runner add_experiment(CLI::App& app) {
   c->add_option("--props", a->props, "properties file (docs/experiments.md)")->required();
   c->add_option("--particles", a->particles, "about this many clumps (default: full size)");
   c->add_option("--seeds", a->seeds, "repeats with different insertion seeds (default 1)");
+  c->add_option("--first-seed", a->first_seed,
+                "the first insertion seed: --seeds K runs S, S + 1, ..., S + K - 1 (default 1), "
+                "so that more seeds can be added later or run side by side");
   c->add_option("--set", a->settings,
                 "an experiment's own setting KEY=VALUE, e.g. tunnel: bed=layered method=tube "
                 "axis=horizontal diameter_mm=15 (docs/experiments.md)");
@@ -57,9 +62,12 @@ Runner add_experiment(CLI::App& app) {
     if (a->particles < 0)
       return print_error("--particles", "must not be negative", "e.g. 200"), kExitBadInput;
     if (a->seeds < 1) return print_error("--seeds", "must be at least 1", ""), kExitBadInput;
+    if (a->first_seed < 1)
+      return print_error("--first-seed", "must be at least 1", "e.g. 3"), kExitBadInput;
     dem::ExperimentOptions o;
     o.particles = a->particles;
     o.seeds = a->seeds;
+    o.seed = static_cast<uint64_t>(a->first_seed);
     o.out_dir = a->out;
     if (!parse_settings(a->settings, o.settings)) return kExitBadInput;
     try {
