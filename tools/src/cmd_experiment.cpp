@@ -1,6 +1,6 @@
-// rockclump experiment NAME --library LIB --props PROPS [--particles N] [--seeds K] [--first-seed
-// S]
-//   [--json] [-o DIR]: one of the study's lab tests on the built-in solver (docs/experiments.md).
+// rockclump experiment NAME --library LIB --props PROPS [--particles N] [--seeds K]
+//   [--first-seed S] [--json] [-o DIR]: one of the study's lab tests on the built-in solver
+//   (docs/experiments.md).
 #include <cstdio>
 #include <iostream>
 #include <memory>

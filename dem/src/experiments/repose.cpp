@@ -2,8 +2,8 @@
 // platform of its own size raised off the floor; its four sides are removed one at a time, the
 // material slides off the open sides and the pile left on the platform has the angle of repose.
 // The study read it on the pile's flanks (an inclinometer, and image processing of the profile):
-// here each of the four flanks, split in two halves, gets a line fitted to the pile's upper
-// envelope along the side's normal (dem/pile_angle.h).
+// here each of the four flanks, split in two halves, gets the steepest slope of a plane fitted
+// to the pile's upper envelope (dem/pile_angle.h).
 #include <cmath>
 
 #include "dem/pile_angle.h"

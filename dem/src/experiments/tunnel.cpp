@@ -189,8 +189,8 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   int tube = -1, outer = -1;
   // The study placed the layered bed's tube "directly beneath the middle layer, during the
   // construction of the bed" (sec. 5.1.3): laid on the levelled bottom layer, not poured around.
-  // So that tube comes later (lay_tube); the other beds are poured around a standing tube, which
-  // leaves the shadow of a void under a horizontal one, as under a tube in the lab.
+  // So that tube is added once the bottom layer is in; the other beds are poured around a
+  // standing tube, which leaves the shadow of a void under a horizontal one, as in the lab.
   const bool laid_tube = su.method == "tube" && su.bed == "layered";
   double tube_centre_m = kTubeCentre_m;
   auto add_horizontal_tube = [&](double z) {
@@ -255,7 +255,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   const double r_eq = d_eq / 2;
   if (su.bed == "real" || su.bed == "scaled") {
     layer(su.bed == "scaled" ? kScaled : 1.0, 0, H, H, area, clear_of_tube);
-  } else if (su.bed == "layered" && laid_tube) {
+  } else if (laid_tube) {
     // The bottom layer, levelled about the tube's bottom (its clumps' tops, not their centres);
     // the tube is laid on its highest sphere under the tube's line, clear of every sphere, and the
     // scaled clumps of the middle layer are poured onto the tube and the bed beside it.
