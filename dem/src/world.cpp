@@ -80,12 +80,15 @@ void rotate_about(Eigen::Quaterniond& q, Eigen::Vector3d& Lb, const Eigen::Vecto
   const double phi = tau * Lb[k] * inv_I[k];
   double sh, ch;
   sin_cos(0.5 * phi, sh, ch);
-  Eigen::Quaterniond r(ch, 0, 0, 0);
-  r.vec()[k] = sh;
-  q = q * r;
+  // q * (ch, sh e_k), written out: half the products of a general quaternion product.
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const double w = q.w(), qk = q.vec()[k], qi = q.vec()[i], qj = q.vec()[j];
+  q.w() = ch * w - sh * qk;
+  q.vec()[k] = ch * qk + sh * w;
+  q.vec()[i] = ch * qi + sh * qj;
+  q.vec()[j] = ch * qj - sh * qi;
   // Lb turned by -phi about axis k: cos phi = 1 - 2 sin^2(phi/2), sin phi = 2 sin cos (phi/2).
   const double c = 1 - 2 * sh * sh, s = 2 * sh * ch;
-  const int i = (k + 1) % 3, j = (k + 2) % 3;
   const double li = Lb[i], lj = Lb[j];
   Lb[i] = c * li + s * lj;
   Lb[j] = -s * li + c * lj;
@@ -435,6 +438,9 @@ void World::build_wall_list(size_t wi) {
   L.triangles = w.triangles.size();
   L.triangle_checksum = triangle_checksum(w);
   L.valid = true;
+  for (const auto& tr : w.triangles)
+    L.boxes.push_back(
+        {tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]), tr[0].cwiseMax(tr[1]).cwiseMax(tr[2])});
   L.tri_begin.push_back(0);
   for (size_t k = 0; k < pos_.size(); ++k) {
     const int b = sphere_body_[k];
@@ -452,9 +458,7 @@ void World::build_wall_list(size_t wi) {
              (w.two_sided ? std::abs(gap) : gap) < reach;
     } else {
       for (size_t ti = 0; ti < w.triangles.size(); ++ti) {
-        const auto& tr = w.triangles[ti];
-        const Eigen::Vector3d lo = tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
-                              hi = tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
+        const Eigen::Vector3d &lo = L.boxes[ti][0], &hi = L.boxes[ti][1];
         if ((x.array() < lo.array() - reach).any() || (x.array() > hi.array() + reach).any())
           continue;
         L.tris.push_back(static_cast<int>(ti));
@@ -473,14 +477,14 @@ void World::size_bodies_arrays() {
   kin_.resize(spatial_slots_ ? slot_sphere_.size() : bodies_.size());
 }
 
-void World::load_body(size_t i) {
+void World::load_body(size_t i, const Eigen::Vector3d* omega) {
   // The force starts at the body's weight; its kinematics and its spheres go where the pair pass
   // reads them. (The slots are in space's order, the bodies in the user's: these are scattered
   // stores, which do not wait the way gathered loads would.)
   Body& b = bodies_[i];
   b.force = b.mass_kg * settings_.gravity_m_s2;
   b.torque.setZero();
-  omega_[i] = b.omega();
+  omega_[i] = omega ? *omega : b.omega();
   if (!spatial_slots_) {
     kin_[i] = {b.x, b.v, omega_[i]};
     return;
@@ -497,10 +501,13 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
   contacts_this_step_ = 0;
   // A static wall moved by hand (a servo-controlled lid) does work F . d on the particles; the
   // energy budget counts it. A wall otherwise reshaped starts the budget again.
+  list_current_.assign(walls_.size(), 0);
   for (size_t wi = 0; wi < walls_.size() && wi < wall_lists_.size(); ++wi) {
     const Wall& w = walls_[wi];
     const WallList& L = wall_lists_[wi];
-    if (!L.valid || wall_list_current(wi)) continue;
+    if (!L.valid) continue;
+    list_current_[wi] = wall_list_current(wi);
+    if (list_current_[wi]) continue;
     // The trapezoid rule over the move: half with the force before it, half with the force
     // after (added below), exact for a linear spring the wall jumps into.
     if (L.normal == w.normal && L.radius == w.radius_m && L.triangles == w.triangles.size() &&
@@ -710,6 +717,9 @@ void World::add_wall_contacts() {
   };
   std::vector<Hit> hits;
   size_t touched = 0;  // stored wall contacts touched this step
+  size_t cursor = 0;   // in wall_order_
+  if (wall_order_owner_ != this) wall_order_.clear();
+  wall_order_next_.clear();
   for (size_t wi = 0; wi < walls_.size(); ++wi) {
     Wall& w = walls_[wi];
     if (time_ < w.start_s || time_ >= w.end_s) continue;
@@ -728,7 +738,7 @@ void World::add_wall_contacts() {
     }
     const std::vector<std::array<Eigen::Vector3d, 3>>& tris =
         moving ? moved_triangles_ : w.triangles;
-    bool current = !moving && wall_list_current(wi);
+    bool current = !moving && list_current_[wi];
     if (!moving && !current) {
       if (wall_lists_.size() < walls_.size()) wall_lists_.resize(walls_.size());
       build_wall_list(wi);
@@ -767,9 +777,11 @@ void World::add_wall_contacts() {
         for (size_t tk = t0; tk < t1; ++tk) {
           const size_t ti = list ? list->tris[tk] : tk;
           const auto& tr = tris[ti];
-          // Cheap reject by the triangle's bounding box.
-          const Eigen::Vector3d lo = tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
-                                hi = tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
+          // Cheap reject by the triangle's bounding box (a static wall's, from its list).
+          const Eigen::Vector3d lo = list ? list->boxes[ti][0]
+                                          : tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
+                                hi = list ? list->boxes[ti][1]
+                                          : tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
           if ((x.array() < lo.array() - r).any() || (x.array() > hi.array() + r).any()) continue;
           int feature;
           const Eigen::Vector3d q = closest_on_triangle(x, tr[0], tr[1], tr[2], feature);
@@ -819,11 +831,22 @@ void World::add_wall_contacts() {
         in.friction = w.friction;
         in.dt_s = dt_;
         const uint64_t key = wall_key(static_cast<int>(k), static_cast<int>(wi), h.feature_id);
-        auto [it, fresh] = wall_history_.try_emplace(key);
-        if (fresh) it->second.history.assign(law_.history_size(), 0.0);
-        touched += it->second.step != steps_;
-        it->second.step = steps_;
-        const ContactLaw::Result res = law_.evaluate(in, it->second.history.data());
+        WallContact* c = nullptr;
+        // Where the last step's list says it is (or one further on: a contact before it ended).
+        for (int ahead = 0; ahead < 2 && !c && cursor + ahead < wall_order_.size(); ++ahead)
+          if (wall_order_[cursor + ahead].first == key) {
+            c = wall_order_[cursor + ahead].second;
+            cursor += ahead + 1;
+          }
+        if (!c) {
+          auto [it, fresh] = wall_history_.try_emplace(key);
+          if (fresh) it->second.history.assign(law_.history_size(), 0.0);
+          c = &it->second;
+        }
+        wall_order_next_.push_back({key, c});
+        touched += c->step != steps_;
+        c->step = steps_;
+        const ContactLaw::Result res = law_.evaluate(in, c->history.data());
         ++contacts_this_step_;
         B.force += res.force_N;
         B.torque += (h.point - B.x).cross(res.force_N) + res.torque_Nm;
@@ -838,11 +861,16 @@ void World::add_wall_contacts() {
   if (touched != wall_history_.size())
     for (auto it = wall_history_.begin(); it != wall_history_.end();)
       it = it->second.step == steps_ ? std::next(it) : wall_history_.erase(it);
+  // Every contact of this step is in the map still (those erased were not touched).
+  std::swap(wall_order_, wall_order_next_);
+  wall_order_owner_ = this;
 }
 
 double World::drift_body(size_t i) {
   const double h = 0.5 * dt_;
   Body& b = bodies_[i];
+  Eigen::Vector3d omega;  // the world angular velocity, when the rotation gives it
+  const Eigen::Vector3d* known = nullptr;
   if (active_[i] && b.fixed) {
     b.x += b.v * dt_;
     const double ang = b.fixed_omega.norm() * dt_;
@@ -876,15 +904,22 @@ double World::drift_body(size_t i) {
       rotate_about(b.q, Lb, inv_I, 1, h);
       rotate_about(b.q, Lb, inv_I, 0, h);
       b.q.normalize();
+      // One rotation matrix places the spheres and turns the body-frame angular velocity
+      // (Lb is L in the new principal frame) into the world's.
+      const Eigen::Matrix3d R = b.q.toRotationMatrix();
+      omega = R * Lb.cwiseProduct(inv_I);
+      known = &omega;
+      for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
+        pos_[k] = b.x + R * local_[k];
     }
   }
   // The body's spheres and what the force pass needs of it, in the same pass.
-  place_spheres(b);
+  if (!known) place_spheres(b);
   double worst = 0;
   if (active_[i])
     for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
       worst = std::max(worst, (pos_[k] - pos_at_build_[k]).squaredNorm());
-  load_body(i);
+  load_body(i, known);
   return worst;
 }
 
@@ -1056,6 +1091,7 @@ void World::load_state(const State& s) {
     std::copy(it->second->begin(), it->second->end(), pair_history_.begin() + n * H);
   }
   wall_history_.clear();
+  wall_order_.clear();
   for (const auto& [k, v] : s.wall_history) wall_history_[k] = WallContact{v, steps_};
 }
 

@@ -186,8 +186,8 @@ class World {
   // the result does not depend on it).
   static constexpr size_t kParallelMinBodies = 4096;
   bool threaded_bodies() const;
-  static size_t threads_allowed();  // TBB's current limit
-  void load_body(size_t i);
+  static size_t threads_allowed();                                   // TBB's current limit
+  void load_body(size_t i, const Eigen::Vector3d* omega = nullptr);  // omega: when known
   void add_wall_contacts();
   Eigen::Vector3d wall_point_velocity(const Wall& w, const Eigen::Vector3d& x) const;
   void wall_pose(const Wall& w, Eigen::Matrix3d& R, Eigen::Vector3d& t) const;
@@ -223,10 +223,16 @@ class World {
     int64_t step = -1;  // the last step it touched (none yet)
   };
   std::unordered_map<uint64_t, WallContact> wall_history_;  // key: (sphere, wall, feature)
+  // The wall contacts of the last step in the order they were found, with where their history
+  // is (the map's elements stay put while others come and go): a bed's contacts are found in
+  // the same order step after step, so each is found by walking this list, not by hashing.
+  std::vector<std::pair<uint64_t, WallContact*>> wall_order_, wall_order_next_;
+  const World* wall_order_owner_ = nullptr;  // a copied world's list points into the original
   // Verlet lists for walls that do not move, built with the neighbour list: the spheres within
   // reach (radius + skin) and, for triangle walls, each one's triangles within reach.
   struct WallList {
     std::vector<int> spheres, tri_begin, tris;
+    std::vector<std::array<Eigen::Vector3d, 2>> boxes;  // per triangle of the wall: lo, hi
     Eigen::Vector3d point, normal;  // the wall's geometry when built: a wall moved by hand
     double radius = 0;              // (walls() is writable) gets its list built again
     size_t triangles = 0;
@@ -236,6 +242,7 @@ class World {
   void build_wall_list(size_t wi);
   bool wall_list_current(size_t wi) const;
   std::vector<WallList> wall_lists_;
+  std::vector<char> list_current_;  // wall_list_current, found once a step by compute_forces
   void build_wall_lists();
   double time_ = 0, dt_ = 0, skin_ = 0;
   double time_at_build_ = 0;
