@@ -108,7 +108,7 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
   s.size_scale = shape.size_scale;
   s.allowed = shape.allowed;
   const double volume_scale = std::pow(shape.size_scale, 3);
-  s.velocity_m_s = Eigen::Vector3d(0, 0, -1.0);  // poured, not dropped from rest: clears faster
+  s.velocity_m_s = Eigen::Vector3d(0, 0, -shape.speed_m_s);
   auto record = [&](const std::vector<int>& b, const std::vector<int>& tmpl) {
     for (size_t i = 0; i < b.size(); ++i) {
       run.bodies.push_back(b[i]);

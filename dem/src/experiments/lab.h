@@ -49,6 +49,7 @@ struct PourShape {
   // (they could only wait at the back of the line).
   bool skip_misfits = false;
   std::function<bool(const std::vector<std::pair<Eigen::Vector3d, double>>& spheres)> allowed;
+  double speed_m_s = 1.0;  // downward, as inserted: poured, not dropped from rest
 };
 
 // Pours `count` clumps from a region [lo, hi] (seeded), recording their templates and volumes.

@@ -233,10 +233,22 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     const int count =
         std::max(1, static_cast<int>(std::ceil(1.3 * area_m2 * (top - from) * kSolidFraction / v)));
     const double rb = size_scale * rb_real;
-    // From above the layer's top (and the tube's), as into the fill's box.
-    const double z0 = std::max(top, tube_top) + rb + 0.05;
-    const double height = std::max(4 * rb, 1.5 * W);
+    // From above the layer's top (and the tube's), as into the fill's box: the region's bottom
+    // and its height (whole clumps are placed in it).
+    double z0 = std::max(top, tube_top) + rb + 0.05;
+    double height = std::max(4 * rb, 1.5 * W);
     PourShape shape{size_scale, true, allowed};
+    if (size_scale > 1 && from > 0) {
+      // Large clumps onto a bed of real ones are lowered, not poured from high up: the contact
+      // stiffness is the real clumps', and a scaled clump (3.2^3 times the mass) landing at
+      // speed v sinks about v sqrt(m / kn) into a real sphere: 4 mm of a 5 mm sphere from half
+      // a metre up. Placed from rest just above the bed, the highest fall about two of their
+      // radii and land at under 2 m/s (about 1.5 mm). Four mean radii high, the region takes
+      // clumps up to twice the mean size and reaches above the layer's top.
+      z0 = std::max(from, tube_top) + 0.01;
+      height = 4 * rb;
+      shape.speed_m_s = 0;
+    }
     pour(run, lib, props, count, Eigen::Vector3d(0, 0, z0), Eigen::Vector3d(Lx, Ly, z0 + height),
          layer_seed++, count / 2, shape);  // struck off later: half the pour is enough
     if (o.progress)
