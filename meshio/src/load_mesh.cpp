@@ -115,7 +115,11 @@ PlyLayout precheck_ply(const std::string& b) {
   PlyLayout layout;
   if (b.compare(0, 3, "ply") != 0 || (b.size() > 3 && b[3] != '\n' && b[3] != '\r'))
     throw MeshError("not a PLY file (it does not start with 'ply')", "check the file's format");
+  // end_header must be a line of its own: assimp looks for it as one, and a header whose
+  // end_header is glued to other bytes sent it searching for ever (found by fuzzing).
   size_t end = b.find("end_header");
+  while (end != std::string::npos && end > 0 && b[end - 1] != '\n' && b[end - 1] != '\r')
+    end = b.find("end_header", end + 1);
   if (end == std::string::npos)
     throw MeshError("PLY header has no end_header line", "the file is truncated or corrupt");
   size_t body = end + 10;
@@ -139,11 +143,20 @@ PlyLayout precheck_ply(const std::string& b) {
     bool has_x = false, has_y = false, has_z = false, has_list = false;
   };
   std::vector<Element> elements;
+  int line_no = 0;
   while (std::getline(header, line)) {
+    ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream ls(line);
     std::string word;
     ls >> word;
+    // Every header line is one of PLY's keywords (or blank); anything else is a corrupt header,
+    // which assimp would read on into the body.
+    if (line_no > 1 && !word.empty() && word != "format" && word != "element" &&
+        word != "property" && word != "comment" && word != "obj_info")
+      throw MeshError("PLY header line " + std::to_string(line_no) + " is not a header line",
+                      "the header is corrupt: each line must start with format, element, "
+                      "property, comment or obj_info");
     if (word == "format") {
       ls >> format;
     } else if (word == "element") {

@@ -192,6 +192,30 @@ TEST(LoadMesh, RefusesWhatItCannotUseWithAReason) {
   EXPECT_NE(reason("huge.ply", huge).find("claims"), std::string::npos);
 }
 
+// assimp reads a PLY header until a line that is end_header: glued to other bytes, end_header
+// sent it searching for ever (found by fuzzing, tests/corpus/fuzz_regressions). The header is
+// read first: end_header must stand alone, and every line must start with a PLY keyword.
+TEST(LoadMesh, APlyHeaderIsRefusedUnlessEveryLineIsAKeywordAndEndHeaderStandsAlone) {
+  auto reason = [](const std::string& bytes) {
+    try {
+      meshio::load_mesh_from_memory(bytes, "ply");
+    } catch (const meshio::MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  std::string glued = ply_header("ascii", "float", 12, false);
+  glued.replace(glued.find("end_header"), 0, "\xff\xff\xff\x07");
+  EXPECT_EQ(reason(glued), "PLY header has no end_header line");
+  std::string stray = ply_header("ascii", "float", 12, false);
+  stray.replace(stray.find("end_header"), 0, "rrrr 5\n");
+  EXPECT_EQ(reason(stray), "PLY header line 9 is not a header line");
+  // Comments, obj_info and blank lines are header lines too: the cube still loads.
+  std::string commented = ply_ascii_quads();
+  commented.replace(commented.find("element"), 0, "comment made by hand\nobj_info none\n\n");
+  EXPECT_EQ(reason(commented), "loaded");
+}
+
 // Inputs the fuzzer once flagged (tests/corpus/fuzz_regressions; first byte picks the format,
 // as in the fuzz target) end in a mesh or a MeshError, never anything else.
 TEST(LoadMesh, FuzzRegressionInputsEndInAMeshOrAMeshError) {
