@@ -46,6 +46,12 @@ w("index_out_of_range.ply", "ply\nformat ascii 1.0\nelement vertex 8\nproperty f
 w("open_mesh.stl", stl(F[:-1]))
 w("inside_out.stl", stl([(a, c, b) for a, b, c in F]))
 w("misoriented_face.off", off(F[:4] + [(F[4][0], F[4][2], F[4][1])] + F[5:]))
+PLY_HEAD = ("ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 12\nproperty list uchar int vertex_indices\n")
+PLY_BODY = "".join("%g %g %g\n" % v for v in V) + "".join("3 %d %d %d\n" % t for t in F)
+# Found by fuzzing: assimp searched for ever for an end_header glued to other bytes.
+w("end_header_glued.ply", PLY_HEAD.encode() + b"\xff\xff\xff\x07end_header\n" + PLY_BODY.encode())
+w("stray_header_line.ply", PLY_HEAD + "rrrr 5\nend_header\n" + PLY_BODY)
 V2 = V + [(x + 10, y - 10, z) for x, y, z in V]
 F2 = F + [tuple(i + 8 for i in t) for t in F]
 F2 = [tuple({10: 1, 14: 5}.get(i, i) for i in t) for t in F2]  # second cube shares the edge (10,0,z)
