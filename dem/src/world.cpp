@@ -247,14 +247,14 @@ Eigen::Vector3d World::wall_point_velocity(const Wall& w, const Eigen::Vector3d&
   return w.motion.velocity_m_s + w.motion.angular_velocity_rad_s.cross(x - c);
 }
 
-void World::place_spheres(const Body& b) {
+void World::place_spheres(const Body& b, const Eigen::Matrix3d* R) {
   const int k0 = b.first_sphere, k1 = b.first_sphere + b.sphere_count;
-  if (b.sphere_count == 1 && local_[k0].isZero(0)) {  // a lone sphere
+  if (!R && b.sphere_count == 1 && local_[k0].isZero(0)) {  // a lone sphere
     pos_[k0] = b.x;
     return;
   }
-  const Eigen::Matrix3d R = b.q.toRotationMatrix();
-  for (int k = k0; k < k1; ++k) pos_[k] = b.x + R * local_[k];
+  const Eigen::Matrix3d Rq = R ? *R : b.q.toRotationMatrix();
+  for (int k = k0; k < k1; ++k) pos_[k] = b.x + Rq * local_[k];
 }
 
 void World::update_sphere_positions() {
@@ -909,8 +909,7 @@ double World::drift_body(size_t i) {
       const Eigen::Matrix3d R = b.q.toRotationMatrix();
       omega = R * Lb.cwiseProduct(inv_I);
       known = &omega;
-      for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
-        pos_[k] = b.x + R * local_[k];
+      place_spheres(b, &R);
     }
   }
   // The body's spheres and what the force pass needs of it, in the same pass.

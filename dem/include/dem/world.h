@@ -171,7 +171,8 @@ class World {
   void pair_contact(size_t n, PairForce& out);
   void pair_pass_serial();
   void pair_pass_threaded();
-  void place_spheres(const Body& b);  // its spheres' world positions into pos_
+  // Its spheres' world positions into pos_ (R: its rotation matrix, when already made).
+  void place_spheres(const Body& b, const Eigen::Matrix3d* R = nullptr);
   void update_sphere_positions();
   double wall_travel_m() const;
   void rebuild_neighbours();
