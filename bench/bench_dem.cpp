@@ -91,10 +91,21 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) w.step();
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A digest of the final state's bits (FNV-1a over every body's position, velocity, angular
+  // momentum and orientation): two builds that agree here ran the same arithmetic.
+  uint64_t digest = 1469598103934665603ull;
+  auto mix = [&](const double* v, int n) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(v);
+    for (size_t i = 0; i < n * sizeof(double); ++i) digest = (digest ^ bytes[i]) * 1099511628211ull;
+  };
+  for (const dem::Body& b : w.bodies()) {
+    mix(b.x.data(), 3), mix(b.v.data(), 3), mix(b.L.data(), 3);
+    mix(b.q.coeffs().data(), 4);
+  }
   std::printf(
       "rockclump %s: %zu spheres, %ld steps, %.3f s, %.3g sphere-steps/s, %zu contacts at the "
-      "end\n",
+      "end, state digest %016llx\n",
       which.c_str(), w.sphere_count(), steps, sec, w.sphere_count() * steps / sec,
-      w.contact_count());
+      w.contact_count(), static_cast<unsigned long long>(digest));
   return 0;
 }
