@@ -10,10 +10,6 @@ add_library(dem STATIC
   src/output.cpp
   src/contact/registry.cpp
   src/contact/contact_law.cpp
-  src/contact/normal.cpp
-  src/contact/damping.cpp
-  src/contact/tangential.cpp
-  src/contact/rolling.cpp
   src/properties.cpp
   src/experiments/experiment.cpp
   src/experiments/lab.cpp

@@ -80,7 +80,7 @@ ContactLaw ContactLaw::from_params(const Params& contact) {
       throw DemError(contact.where_of(key) + ": unknown " + key + " model '" + name + "'",
                      "one of: " + names_for(slot));
     const Params& from = own ? *own : contact;
-    std::vector<double> coef;
+    int index = 0;
     for (const CoefficientSpec& c : m->coefficients) {
       double v = c.fallback;
       if (from.has(c.key)) {
@@ -106,11 +106,10 @@ ContactLaw ContactLaw::from_params(const Params& contact) {
       if (std::string(c.key) == "damping_ratio" && v >= 1)
         throw DemError(from.where_of(c.key) + ": damping ratio must be below 1 (critical damping)",
                        "the study's is 0.23");
-      coef.push_back(v);
+      law.coef_.values[s][index++] = v;
     }
     law.models_[s] = m;
-    law.coef_[s] = coef;
-    law.offset_[s] = offset;
+    law.coef_.offset[s] = offset;
     offset += m->history_size;
     law.names_[s] = name;
   }
@@ -119,29 +118,15 @@ ContactLaw ContactLaw::from_params(const Params& contact) {
     throw DemError(contact.where() + ": rolling resistance needs a normal model",
                    "set normal to linear or hertz_mindlin");
   law.history_size_ = offset;
+  law.kernel_ = contact_kernel(law.names_);
   return law;
-}
-
-ContactLaw::Result ContactLaw::evaluate(const ContactInput& in, double* history) const {
-  Result r;
-  const NormalOut n = models_[0]->normal(in, coef_[0].data());
-  const double approach = in.v_rel.dot(in.normal);  // > 0: i moves towards j
-  double fn = n.force_N + models_[1]->damping(in, n, approach, coef_[1].data());
-  if (models_[1]->no_tension) fn = std::max(fn, 0.0);
-  r.normal_force_N = fn;
-  r.stiffness_N_m = n.stiffness_N_m;
-  const Eigen::Vector3d ft =
-      models_[2]->tangential(in, n, fn, coef_[2].data(), history + offset_[2]);
-  r.force_N = -fn * in.normal + ft;
-  r.torque_Nm = models_[3]->rolling(in, n, fn, coef_[3].data(), history + offset_[3]);
-  return r;
 }
 
 double ContactLaw::stiffness_estimate_N_m(double radius_eff_m, double overlap_m) const {
   ContactInput in;
   in.radius_eff_m = radius_eff_m;
   in.overlap_m = overlap_m;
-  return models_[0]->normal(in, coef_[0].data()).stiffness_N_m;
+  return models_[0]->normal(in, coef_.values[0]).stiffness_N_m;
 }
 
 }  // namespace dem

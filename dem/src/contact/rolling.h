@@ -1,11 +1,14 @@
+// Internal (included by models.h): the rolling sub-models, inline so that each combination of
+// sub-models compiles into one contact kernel (registry.cpp).
+#pragma once
 #include <cmath>
 
-#include "models.h"
+#include "dem/contact/contact_law.h"
 
 namespace dem::contact {
 
-Eigen::Vector3d rolling_none(const ContactInput&, const NormalOut&, double, const double*,
-                             double*) {
+inline Eigen::Vector3d rolling_none(const ContactInput&, const NormalOut&, double, const double*,
+                                    double*) {
   return Eigen::Vector3d::Zero();
 }
 
@@ -13,8 +16,8 @@ Eigen::Vector3d rolling_none(const ContactInput&, const NormalOut&, double, cons
 // LIGGGHTS' rolling_friction epsd2; Ai et al. 2011, Powder Technol. 206, model type C):
 // kr = 2.25 kn mu_r^2 R*^2; the torque grows by -kr times the relative rolling rotation and is
 // capped at mu_r R* F_n, where the contact rolls plastically.
-Eigen::Vector3d rolling_epsd2(const ContactInput& in, const NormalOut& n, double fn,
-                              const double* c, double* h) {
+inline Eigen::Vector3d rolling_epsd2(const ContactInput& in, const NormalOut& n, double fn,
+                                     const double* c, double* h) {
   Eigen::Map<Eigen::Vector3d> M(h);
   const double mu_r = c[0];
   if (mu_r <= 0) return Eigen::Vector3d::Zero();

@@ -1,16 +1,21 @@
+// Internal (included by models.h): the tangential sub-models, inline so that each combination of
+// sub-models compiles into one contact kernel (registry.cpp).
+#pragma once
 #include <cmath>
 
-#include "models.h"
+#include "dem/contact/contact_law.h"
 
 namespace dem::contact {
 
-Eigen::Vector3d tangential_none(const ContactInput&, const NormalOut&, double, const double*,
-                                double*) {
+inline Eigen::Vector3d tangential_none(const ContactInput&, const NormalOut&, double, const double*,
+                                       double*) {
   return Eigen::Vector3d::Zero();
 }
 
-Eigen::Vector3d shear_spring(const ContactInput& in, double ks, double beta_s, double fn,
-                             double* h) {
+// Shared by the tangential springs: the accumulated displacement, turned into today's tangent
+// plane (keeping its length), plus this step's slip; Coulomb-limited force.
+inline Eigen::Vector3d shear_spring(const ContactInput& in, double ks, double beta_s, double fn,
+                                    double* h) {
   Eigen::Map<Eigen::Vector3d> xi(h);
   // Turn the stored displacement into the current tangent plane, keeping its length (the
   // contact plane rotates with the bodies; LIGGGHTS and LAMMPS do the same).
@@ -35,15 +40,15 @@ Eigen::Vector3d shear_spring(const ContactInput& in, double ks, double beta_s, d
 
 // Linear shear spring with history (PFC3D): ks on the accumulated tangential displacement, a
 // shear dashpot of ratio shear_damping_ratio (by default the contact's damping_ratio), Coulomb.
-Eigen::Vector3d tangential_linear(const ContactInput& in, const NormalOut&, double fn,
-                                  const double* c, double* h) {
+inline Eigen::Vector3d tangential_linear(const ContactInput& in, const NormalOut&, double fn,
+                                         const double* c, double* h) {
   return shear_spring(in, c[0], c[1], fn, h);
 }
 
 // Mindlin (1949) no-slip tangential stiffness kt = 8 G* sqrt(R* d), G = E / (2 (1 + nu)),
 // G* = G / (2 (2 - nu)) for one material; Coulomb limit.
-Eigen::Vector3d tangential_mindlin(const ContactInput& in, const NormalOut&, double fn,
-                                   const double* c, double* h) {
+inline Eigen::Vector3d tangential_mindlin(const ContactInput& in, const NormalOut&, double fn,
+                                          const double* c, double* h) {
   const double G = c[0] / (2.0 * (1.0 + c[1]));
   const double G_star = G / (2.0 * (2.0 - c[1]));
   const double kt = 8.0 * G_star * std::sqrt(in.radius_eff_m * in.overlap_m);

@@ -4,6 +4,7 @@
 // and declares its coefficients and history size; the combination is built and checked once.
 #pragma once
 #include <Eigen/Dense>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -48,20 +49,36 @@ constexpr double kMaxStiffness_N_m = 1e10, kMaxModulus_Pa = 1e13, kMaxFriction =
 constexpr double kMinDensity_kg_m3 = 100, kMaxDensity_kg_m3 = 30000;
 
 struct CoefficientSpec {
-  const char* key;  // e.g. "kn_N_m"
-  double fallback;  // used when absent, unless required
-  bool required;
-  bool positive;  // must be > 0 (else >= 0)
+  const char* key = "";  // e.g. "kn_N_m"
+  double fallback = 0;   // used when absent, unless required
+  bool required = false;
+  bool positive = false;  // must be > 0 (else >= 0)
   // Above this the value is taken for a unit mistake: the critical time step of a rock-sized
   // clump would make any test run for days (e.g. kn in N/mm given as N/m times 1e6).
   double max = 1e300;
+};
+
+// A sub-model's coefficients: a short fixed list, so that the registry is a compile-time table.
+constexpr int kMaxCoefficients = 4;
+struct Coefficients {
+  CoefficientSpec items[kMaxCoefficients] = {};
+  int count = 0;
+  constexpr Coefficients() = default;
+  constexpr Coefficients(std::initializer_list<CoefficientSpec> list) {
+    for (const CoefficientSpec& c : list) {
+      if (count == kMaxCoefficients) throw "raise kMaxCoefficients";  // a compile error
+      items[count++] = c;
+    }
+  }
+  const CoefficientSpec* begin() const { return items; }
+  const CoefficientSpec* end() const { return items + count; }
 };
 
 // One registry row: a sub-model for one slot.
 struct SubModel {
   Slot slot;
   const char* name;
-  std::vector<CoefficientSpec> coefficients;
+  Coefficients coefficients;
   int history_size;
   NormalFn normal = nullptr;
   DampingFn damping = nullptr;
@@ -71,6 +88,7 @@ struct SubModel {
   const char* summary = "";
 };
 
+// The registry's rows, in its order.
 const std::vector<SubModel>& contact_registry();
 
 // The resolved law: a sub-model per slot with its coefficient values.
@@ -90,8 +108,19 @@ class ContactLaw {
     double normal_force_N = 0;
     double stiffness_N_m = 0;
   };
-  // friction_override >= 0 replaces the particle friction (walls have their own).
-  Result evaluate(const ContactInput& in, double* history) const;
+  // Each slot's coefficient values, in its row's order, and where its history starts.
+  struct Coef {
+    double values[4][kMaxCoefficients] = {};
+    int offset[4] = {0, 0, 0, 0};
+  };
+  // One combination of sub-models compiled into one function (registry.cpp makes one for every
+  // combination the registry allows).
+  using Kernel = Result (*)(const ContactInput&, const Coef&, double* history);
+
+  // The force and rolling torque on i, advancing the contact's history.
+  Result evaluate(const ContactInput& in, double* history) const {
+    return kernel_(in, coef_, history);
+  }
 
   int history_size() const { return history_size_; }
   const std::string& name(Slot s) const { return names_[static_cast<int>(s)]; }
@@ -101,11 +130,15 @@ class ContactLaw {
 
  private:
   const SubModel* models_[4] = {nullptr, nullptr, nullptr, nullptr};
-  std::vector<double> coef_[4];
-  int offset_[4] = {0, 0, 0, 0};
+  Coef coef_;
+  Kernel kernel_ = nullptr;
   int history_size_ = 0;
   std::string names_[4];
   double friction_ = 0;
 };
+
+// The compiled kernel of the sub-models named for the four slots (registry names; nullptr if a
+// name is not in the registry).
+ContactLaw::Kernel contact_kernel(const std::string names[4]);
 
 }  // namespace dem
