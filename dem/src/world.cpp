@@ -207,6 +207,7 @@ double World::critical_time_step_s() const {
 void World::start() {
   energy_started_ = false;
   has_fixed_ = std::any_of(bodies_.begin(), bodies_.end(), [](const Body& b) { return b.fixed; });
+  classify_bodies();
   prepare();
   compute_forces();
   started_ = true;
@@ -289,7 +290,7 @@ void World::rebuild_neighbours() {
   pair_history_.clear();
   slot_sphere_.clear();
   spatial_slots_ = false;
-  slot_pairs_begin_.assign(1, 0);
+  ranges_threads_ = 0;
   const size_t n = pos_.size();
   sphere_slot_.assign(n, -1);
   if (n == 0) return;
@@ -360,10 +361,12 @@ void World::rebuild_neighbours() {
   slot_sphere_.assign(order.begin(), order.begin() + slots);
   if (!spatial) std::sort(slot_sphere_.begin(), slot_sphere_.end());
   slot_const_.resize(slots);
+  slot_x_.resize(spatial ? slots : 0);
   for (int a = 0; a < slots; ++a) {
     const int k = slot_sphere_[a];
     const Body& b = bodies_[sphere_body_[k]];
     sphere_slot_[k] = a;
+    if (spatial) slot_x_[a][3] = radius_[k];
     slot_const_[a] = {radius_[k], b.fixed ? INFINITY : b.mass_kg, spatial ? a : sphere_body_[k]};
   }
   for (Pair& p : pairs_) p.a = sphere_slot_[p.i], p.b = sphere_slot_[p.j];
@@ -382,18 +385,7 @@ void World::rebuild_neighbours() {
     std::copy(old_history.begin() + it->second, old_history.begin() + it->second + H,
               pair_history_.begin() + n * H);
   }
-  // Each accumulator's pairs, ascending, for the threaded pass's sums.
-  const int accumulators = spatial ? slots : static_cast<int>(bodies_.size());
-  slot_pairs_begin_.assign(accumulators + 1, 0);
-  for (const Pair& p : pairs_)
-    ++slot_pairs_begin_[slot_const_[p.a].kin + 1], ++slot_pairs_begin_[slot_const_[p.b].kin + 1];
-  for (int a = 0; a < accumulators; ++a) slot_pairs_begin_[a + 1] += slot_pairs_begin_[a];
-  slot_pairs_.resize(2 * pairs_.size());
-  std::vector<int> at(slot_pairs_begin_.begin(), slot_pairs_begin_.end() - 1);
-  for (size_t m = 0; m < pairs_.size(); ++m) {
-    slot_pairs_[at[slot_const_[pairs_[m].a].kin]++] = static_cast<int>(m);
-    slot_pairs_[at[slot_const_[pairs_[m].b].kin]++] = -static_cast<int>(m) - 1;
-  }
+  ranges_threads_ = 0;  // the threaded pass partitions the new list when it first runs
   build_wall_lists();
 }
 
@@ -442,9 +434,9 @@ void World::build_wall_list(size_t wi) {
     L.boxes.push_back(
         {tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]), tr[0].cwiseMax(tr[1]).cwiseMax(tr[2])});
   L.tri_begin.push_back(0);
-  for (size_t k = 0; k < pos_.size(); ++k) {
+  for (const int k : slot_sphere_) {  // active spheres, in slot order
     const int b = sphere_body_[k];
-    if (!active_[b] || bodies_[b].fixed) continue;
+    if (bodies_[b].fixed) continue;
     const Eigen::Vector3d& x = pos_[k];
     const double reach = radius_[k] + skin_;
     bool near = false;
@@ -473,7 +465,6 @@ void World::build_wall_list(size_t wi) {
 
 void World::size_bodies_arrays() {
   omega_.resize(bodies_.size());
-  slot_x_.resize(slot_sphere_.size());
   kin_.resize(spatial_slots_ ? slot_sphere_.size() : bodies_.size());
 }
 
@@ -492,7 +483,7 @@ void World::load_body(size_t i, const Eigen::Vector3d* omega) {
   for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
     const int a = sphere_slot_[k];
     if (a < 0) continue;
-    slot_x_[a] = pos_[k];
+    slot_x_[a].head<3>() = pos_[k];
     kin_[a] = {b.x, b.v, omega_[i]};
   }
 }
@@ -533,8 +524,9 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
     pair_pass_threaded();
   else
     pair_pass_serial();
-  // Spatial slots' sums go back to sphere order (scattered stores again); otherwise they are
-  // the bodies' already.
+  add_wall_contacts();
+  // Spatial slots' sums (pairs, then walls) go back to sphere order (scattered stores again);
+  // otherwise they are the bodies' already.
   if (spatial_slots_) {
     sphere_force_.resize(pos_.size());
     sphere_torque_.resize(pos_.size());
@@ -543,7 +535,6 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
       sphere_torque_[slot_sphere_[a]] = slot_torque_[a];
     }
   }
-  add_wall_contacts();
   for (const auto& [wi, d] : hand_moves_) work_in_J_ -= 0.5 * walls_[wi].force_N.dot(d);
   hand_moves_.clear();
   // The pair forces into the bodies, and in the same pass the step's closing half kick (each
@@ -595,9 +586,14 @@ size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
   size_t count = 0;
   for (size_t n = n0; n < n1; ++n) {
     Pair& p = pairs_[n];
-    const Eigen::Vector3d d = spatial_slots_ ? Eigen::Vector3d(slot_x_[p.b] - slot_x_[p.a])
-                                             : Eigen::Vector3d(pos_[p.j] - pos_[p.i]);
-    const double dist2 = d.squaredNorm(), sum = slot_const_[p.a].r + slot_const_[p.b].r;
+    double dist2, sum;
+    if (spatial_slots_) {  // centre and radius side by side: one load per sphere
+      const Eigen::Vector4d &A = slot_x_[p.a], &B = slot_x_[p.b];
+      dist2 = (B - A).head<3>().squaredNorm(), sum = A[3] + B[3];
+    } else {
+      dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm();
+      sum = slot_const_[p.a].r + slot_const_[p.b].r;
+    }
     const bool t = dist2 < sum * sum && dist2 > 0;
     if (p.touching && !t)  // the contact ended: it forgets its history
       std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
@@ -613,8 +609,8 @@ void World::pair_contact(size_t n, PairForce& out) {
   const SlotConst &Ac = slot_const_[p.a], &Bc = slot_const_[p.b];
   const SlotKin &A = kin_[Ac.kin], &B = kin_[Bc.kin];
   // The centres: in the slots when those are in space's order, else the spheres' own.
-  const Eigen::Vector3d& xa = spatial_slots_ ? slot_x_[p.a] : pos_[p.i];
-  const Eigen::Vector3d& xb = spatial_slots_ ? slot_x_[p.b] : pos_[p.j];
+  const Eigen::Vector3d xa = spatial_slots_ ? Eigen::Vector3d(slot_x_[p.a].head<3>()) : pos_[p.i];
+  const Eigen::Vector3d xb = spatial_slots_ ? Eigen::Vector3d(slot_x_[p.b].head<3>()) : pos_[p.j];
   const Eigen::Vector3d d = xb - xa;
   const double sum = Ac.r + Bc.r;
   double* hist = pair_history_.data() + n * law_.history_size();
@@ -672,44 +668,117 @@ void World::pair_pass_serial() {
   }
 }
 
+void World::partition_pairs(int threads) {
+  // Ranges of accumulators, each with about as many pairs, cut where the pairs' first
+  // accumulator changes (the list is sorted by it, and a body's slots are consecutive).
+  ranges_.assign(threads, PairRange{});
+  cross_.clear();
+  auto first = [&](size_t n) {
+    const Pair& p = pairs_[n];
+    return std::min(slot_const_[p.a].kin, slot_const_[p.b].kin);
+  };
+  size_t n = 0;
+  for (int r = 0; r < threads; ++r) {
+    PairRange& R = ranges_[r];
+    R.begin = n;
+    R.acc_begin = r == 0 ? 0 : (n < pairs_.size() ? first(n) : static_cast<int>(kin_.size()));
+    n = std::max(n, pairs_.size() * (r + 1) / threads);
+    while (n > R.begin && n < pairs_.size() && first(n) == first(n - 1)) ++n;
+    if (r == threads - 1) n = pairs_.size();
+    R.end = n;
+  }
+  for (int r = 0; r < threads; ++r)
+    ranges_[r].acc_end = r + 1 < threads ? ranges_[r + 1].acc_begin : static_cast<int>(kin_.size());
+  // A pair whose second accumulator is in a later range is computed before the ranges run; its
+  // result is added by its own range (first accumulator) and by the later one.
+  for (int r = 0; r < threads; ++r)
+    for (size_t m = ranges_[r].begin; m < ranges_[r].end; ++m) {
+      const Pair& p = pairs_[m];
+      const int second = std::max(slot_const_[p.a].kin, slot_const_[p.b].kin);
+      if (second < ranges_[r].acc_end) continue;
+      int q = r + 1;
+      while (second >= ranges_[q].acc_end) ++q;
+      ranges_[r].own_cross.push_back(cross_.size());
+      ranges_[q].incoming.push_back(cross_.size());
+      cross_.push_back(m);
+    }
+  ranges_threads_ = threads;
+}
+
 void World::pair_pass_threaded() {
-  pair_force_.resize(pairs_.size());
-  const size_t chunks = (pairs_.size() + kPairChunk - 1) / kPairChunk;
+  // The serial pass's additions, in its order, on threads: every accumulator gets its pairs'
+  // results in pair order. The list is cut into ranges of accumulators; a range adds what its
+  // pairs give its own accumulators, first the results of the earlier ranges' pairs that reach
+  // into it (computed beforehand: they come first in pair order), then its own pairs'.
+  const int threads = static_cast<int>(std::min<size_t>(threads_allowed(), 64));
+  if (ranges_threads_ != threads) partition_pairs(threads);
+  cross_force_.resize(cross_.size());
+  const int H = law_.history_size();
   tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, chunks), [&](const tbb::blocked_range<size_t>& r) {
-        size_t touching[kPairChunk];
-        for (size_t chunk = r.begin(); chunk < r.end(); ++chunk) {
-          const size_t n0 = chunk * kPairChunk, n1 = std::min(n0 + kPairChunk, pairs_.size());
-          for (size_t n = n0; n < n1; ++n) pair_force_[n].active = false;
-          const size_t count = touching_pairs(n0, n1, touching);
-          for (size_t c = 0; c < count; ++c) pair_contact(touching[c], pair_force_[touching[c]]);
+      tbb::blocked_range<size_t>(0, cross_.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t c = r.begin(); c < r.end(); ++c) {
+          const size_t n = cross_[c];
+          Pair& p = pairs_[n];
+          const double dist2 = spatial_slots_
+                                   ? (slot_x_[p.b] - slot_x_[p.a]).head<3>().squaredNorm()
+                                   : (pos_[p.j] - pos_[p.i]).squaredNorm();
+          const double sum = slot_const_[p.a].r + slot_const_[p.b].r;
+          const bool t = dist2 < sum * sum && dist2 > 0;
+          if (p.touching && !t)
+            std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
+          p.touching = t;
+          cross_force_[c].active = false;
+          if (t) pair_contact(n, cross_force_[c]);
         }
       });
-  // Per accumulator, its pairs in ascending order: the additions the serial pass makes, in its
-  // order.
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, slot_force_.size(), 512),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      for (size_t a = range.begin(); a < range.end(); ++a) {
-                        Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = f;
-                        for (int e = slot_pairs_begin_[a]; e < slot_pairs_begin_[a + 1]; ++e) {
-                          const int m = slot_pairs_[e];
-                          const PairForce& pf = pair_force_[m >= 0 ? m : -m - 1];
-                          if (!pf.active) continue;
-                          if (m >= 0)
-                            f += pf.force, t += pf.torque_i;
-                          else
-                            f -= pf.force, t -= pf.torque_j;
-                        }
-                        slot_force_[a] = f;
-                        slot_torque_[a] = t;
-                      }
-                    });
-  for (const PairForce& pf : pair_force_)
-    if (pf.active) ++contacts_this_step_, pair_elastic_J_ += pf.elastic_J;
+  const bool energy = energy_step();
+  if (energy) pair_energy_.resize(pairs_.size());
+  std::vector<size_t> counts(threads, 0);
+  auto add = [&](const Pair& p, const PairForce& f, bool side_a, bool side_b) {
+    const int ia = slot_const_[p.a].kin, ib = slot_const_[p.b].kin;
+    if (side_a) slot_force_[ia] += f.force, slot_torque_[ia] += f.torque_i;
+    if (side_b) slot_force_[ib] -= f.force, slot_torque_[ib] -= f.torque_j;
+  };
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, threads, 1),
+      [&](const tbb::blocked_range<int>& rr) {
+        for (int r = rr.begin(); r < rr.end(); ++r) {
+          const PairRange& R = ranges_[r];
+          for (const size_t c : R.incoming) {  // this range's accumulator is the second
+            const PairForce& f = cross_force_[c];
+            if (!f.active) continue;
+            const Pair& p = pairs_[cross_[c]];
+            const bool a_second = slot_const_[p.a].kin >= R.acc_begin;
+            add(p, f, a_second, !a_second);
+          }
+          PairForce f;
+          size_t touching[kPairChunk], next = 0, count = 0;
+          for (size_t n0 = R.begin; n0 < R.end; n0 += kPairChunk) {
+            const size_t k = touching_pairs(n0, std::min(n0 + kPairChunk, R.end), touching);
+            for (size_t c = 0; c < k; ++c) {
+              const size_t n = touching[c];
+              const Pair& p = pairs_[n];
+              while (next < R.own_cross.size() && cross_[R.own_cross[next]] < n) ++next;
+              const bool cross = next < R.own_cross.size() && cross_[R.own_cross[next]] == n;
+              const PairForce& g = cross ? cross_force_[R.own_cross[next]] : f;
+              if (!cross) pair_contact(n, f);
+              const bool a_first = slot_const_[p.a].kin < R.acc_end;
+              add(p, g, a_first || !cross, !a_first || !cross);
+              if (energy) pair_energy_[n] = g.elastic_J;
+              ++count;
+            }
+          }
+          counts[r] = count;
+        }
+      },
+      tbb::simple_partitioner());
+  for (size_t c : counts) contacts_this_step_ += c;
+  if (energy)  // summed in pair order, as the serial pass does
+    for (size_t n = 0; n < pairs_.size(); ++n)
+      if (pairs_[n].touching) pair_elastic_J_ += pair_energy_[n];
 }
 
 void World::add_wall_contacts() {
-  const std::vector<Eigen::Vector3d>& omega = omega_;
   struct Hit {
     Eigen::Vector3d point, normal;  // normal: from the sphere towards the wall
     double overlap;
@@ -749,8 +818,14 @@ void World::add_wall_contacts() {
     for (size_t c = 0; c < count; ++c) {
       const size_t k = list ? list->spheres[c] : c;
       const int b = sphere_body_[k];
-      if (!active_[b] || bodies_[b].fixed) continue;
-      const Eigen::Vector3d& x = pos_[k];
+      // A list holds only active bodies that move under forces (a body removed or loaded
+      // rebuilds it): the check that reads the body, a cache miss per sphere, is for no list.
+      if (!list && (!active_[b] || bodies_[b].fixed)) continue;
+      // What the contact needs of its sphere and body is in the sphere's slot (a list is in slot
+      // order, so in a dense packing these are near each other), and its force goes there.
+      const int a = sphere_slot_[k];
+      if (a < 0) continue;  // (a list left from before every body was removed)
+      const Eigen::Vector3d x = spatial_slots_ ? Eigen::Vector3d(slot_x_[a].head<3>()) : pos_[k];
       const double r = radius_[k];
       hits.clear();
       if (w.kind == Wall::Kind::plane) {
@@ -810,7 +885,8 @@ void World::add_wall_contacts() {
         }
       }
       for (const Hit& h : hits) {
-        Body& B = bodies_[b];
+        const int kb = slot_const_[a].kin;
+        const SlotKin& B = kin_[kb];
         if (h.overlap > settings_.max_overlap_fraction * r) {
           std::ostringstream m;
           m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body " << b
@@ -825,9 +901,9 @@ void World::add_wall_contacts() {
         in.overlap_m = h.overlap;
         in.normal = h.normal;
         in.radius_eff_m = r;
-        in.mass_eff_kg = B.mass_kg;
-        in.v_rel = (B.v + omega[b].cross(h.point - B.x)) - wall_point_velocity(w, h.point);
-        in.w_rel = omega[b] - w.motion.angular_velocity_rad_s;
+        in.mass_eff_kg = slot_const_[a].mass_kg;
+        in.v_rel = (B.v + B.w.cross(h.point - B.xb)) - wall_point_velocity(w, h.point);
+        in.w_rel = B.w - w.motion.angular_velocity_rad_s;
         in.friction = w.friction;
         in.dt_s = dt_;
         const uint64_t key = wall_key(static_cast<int>(k), static_cast<int>(wi), h.feature_id);
@@ -848,8 +924,8 @@ void World::add_wall_contacts() {
         c->step = steps_;
         const ContactLaw::Result res = law_.evaluate(in, c->history.data());
         ++contacts_this_step_;
-        B.force += res.force_N;
-        B.torque += (h.point - B.x).cross(res.force_N) + res.torque_Nm;
+        slot_force_[kb] += res.force_N;
+        slot_torque_[kb] += (h.point - B.xb).cross(res.force_N) + res.torque_Nm;
         w.force_N -= res.force_N;
         if (energy_step()) wall_elastic_J_ += spring_energy_J(res.force_N, h.normal, h.overlap, r);
         work_in_J_ += res.force_N.dot(wall_point_velocity(w, h.point)) * dt_;
@@ -866,11 +942,38 @@ void World::add_wall_contacts() {
   wall_order_owner_ = this;
 }
 
+namespace {
+
+// An isotropic body (a sphere) over dt: omega = L / I is constant between kicks, so one exact
+// rotation (the quaternion of a turn by phi about u is (cos phi/2, sin phi/2 u)). L is not zero.
+void turn_isotropic(Body& b, double dt) {
+  const double L = b.L.norm();
+  double sh, ch;
+  sin_cos(0.5 * dt * L / b.principal_moments_kgm2[0], sh, ch);
+  const Eigen::Vector3d u = (sh / L) * b.L;
+  b.q = (Eigen::Quaterniond(ch, u.x(), u.y(), u.z()) * b.q).normalized();
+}
+
+}  // namespace
+
 double World::drift_body(size_t i) {
   const double h = 0.5 * dt_;
   Body& b = bodies_[i];
   Eigen::Vector3d omega;  // the world angular velocity, when the rotation gives it
   const Eigen::Vector3d* known = nullptr;
+  if (lone_[i] && active_[i]) {
+    // A lone sphere (the general path below, with what cannot apply to it left out): a kick,
+    // a drift, and one exact turn about L, which is constant between kicks (omega = L / I).
+    b.v += h * b.force / b.mass_kg;
+    b.L += h * b.torque;
+    b.x += dt_ * b.v;
+    if (b.L.squaredNorm() != 0) turn_isotropic(b, dt_);
+    const int k = b.first_sphere;
+    pos_[k] = b.x;
+    omega = b.L / b.principal_moments_kgm2[0];
+    load_body(i, &omega);
+    return (pos_[k] - pos_at_build_[k]).squaredNorm();
+  }
   if (active_[i] && b.fixed) {
     b.x += b.v * dt_;
     const double ang = b.fixed_omega.norm() * dt_;
@@ -888,13 +991,7 @@ double World::drift_body(size_t i) {
     if (b.L.squaredNorm() == 0) {
       // not turning: nothing to rotate
     } else if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) {
-      // Isotropic (a sphere): omega = L / I is constant between kicks, one exact rotation
-      // (the quaternion of a turn by phi about u is (cos phi/2, sin phi/2 u)).
-      const double L = b.L.norm();
-      double sh, ch;
-      sin_cos(0.5 * dt_ * L / I[0], sh, ch);
-      const Eigen::Vector3d u = (sh / L) * b.L;
-      b.q = (Eigen::Quaterniond(ch, u.x(), u.y(), u.z()) * b.q).normalized();
+      turn_isotropic(b, dt_);
     } else {
       Eigen::Vector3d Lb = b.q.conjugate() * b.L;
       const Eigen::Vector3d inv_I = I.cwiseInverse();
@@ -1092,6 +1189,17 @@ void World::load_state(const State& s) {
   wall_history_.clear();
   wall_order_.clear();
   for (const auto& [k, v] : s.wall_history) wall_history_[k] = WallContact{v, steps_};
+  classify_bodies();
+}
+
+void World::classify_bodies() {
+  lone_.resize(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    const Body& b = bodies_[i];
+    const Eigen::Vector3d& I = b.principal_moments_kgm2;
+    lone_[i] = !b.fixed && b.sphere_count == 1 && local_[b.first_sphere].isZero(0) &&
+               I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff();
+  }
 }
 
 }  // namespace dem

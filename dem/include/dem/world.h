@@ -197,17 +197,31 @@ class World {
   WorldSettings settings_;
   std::vector<Body> bodies_;
   std::vector<char> active_;
+  std::vector<char> lone_;  // a lone sphere at its centre of mass, moving under forces
+  void classify_bodies();   // sets lone_ (the bodies' masses and spheres are set once)
   std::vector<Wall> walls_;
   std::vector<Eigen::Vector3d> local_;  // sphere centre in its body's principal frame
   std::vector<double> radius_;
   std::vector<int> sphere_body_;
   std::vector<Eigen::Vector3d> pos_, pos_at_build_;
   std::vector<Pair> pairs_;
-  std::vector<double> pair_history_;            // law_.history_size() per pair, in pair order
-  std::vector<PairForce> pair_force_;           // the threaded pass only
+  std::vector<double> pair_history_;  // law_.history_size() per pair, in pair order
+  // The threaded pass: ranges of accumulators, each with its pairs [begin, end) and the pairs
+  // that reach from one range into a later one (cross_, computed first; indices into cross_).
+  struct PairRange {
+    size_t begin = 0, end = 0;
+    int acc_begin = 0, acc_end = 0;
+    std::vector<size_t> own_cross, incoming;
+  };
+  std::vector<PairRange> ranges_;
+  int ranges_threads_ = 0;  // the thread count ranges_ was cut for (0: none yet)
+  std::vector<size_t> cross_;
+  std::vector<PairForce> cross_force_;
+  std::vector<double> pair_energy_;  // per pair, on energy-check steps
+  void partition_pairs(int threads);
   std::vector<int> slot_sphere_, sphere_slot_;  // slot -> sphere; sphere -> slot (-1: inactive)
-  std::vector<Eigen::Vector3d> slot_x_;         // sphere centres, world (spatial slots only)
-  std::vector<SlotKin> kin_;                    // per slot (spatial slots), else per body
+  std::vector<Eigen::Vector4d> slot_x_;  // sphere centre (world) and radius (spatial slots only)
+  std::vector<SlotKin> kin_;             // per slot (spatial slots), else per body
   std::vector<SlotConst> slot_const_;
   bool spatial_slots_ = false;  // slots cell by cell (else in the spheres' own order)
   // The pair forces summed where the kinematics are (kin_'s index: per slot, or per body), and
@@ -215,7 +229,6 @@ class World {
   std::vector<Eigen::Vector3d> slot_force_, slot_torque_;
   std::vector<Eigen::Vector3d> sphere_force_, sphere_torque_;
   // Per accumulator, its pairs in ascending order: n where it is i's, -n - 1 where it is j's.
-  std::vector<int> slot_pairs_begin_, slot_pairs_;
   double pair_elastic_J_ = 0;  // the pair contacts' springs, on energy-check steps
   std::vector<std::array<Eigen::Vector3d, 3>> moved_triangles_;  // a moving wall, this step
   std::vector<Eigen::Vector3d> omega_;  // angular velocities of this step's force pass
