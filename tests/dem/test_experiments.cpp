@@ -226,7 +226,7 @@ dem::ExperimentResult tunnel(const std::string& bed, double d_mm, int particles,
 
 }  // namespace
 
-TEST(Experiments, TunnelSettingsAreCheckedBeforeAnythingRuns) {
+TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
   // Each of these would pour a bed for minutes if it were not refused first.
   EXPECT_EQ(refusal("tunnel", settings({{"bed", std::string("gravel")}})),
             "--set bed: unknown bed 'gravel'");
@@ -243,6 +243,8 @@ TEST(Experiments, TunnelSettingsAreCheckedBeforeAnythingRuns) {
   EXPECT_EQ(refusal("tunnel", settings({{"method", 3.0}})), "--set method: must be a string");
   EXPECT_EQ(refusal("fill", settings({{"bed", std::string("layered")}})),
             "--set bed: unknown key 'bed'");
+  EXPECT_EQ(refusal("compression", settings({{"lever_ratio", 0.0}})),
+            "--set lever_ratio: must be between 0.1 and 100");
 }
 
 TEST(Experiments, ATubeStandingInAScaledBedKeepsItsSpaceFreeUntilItIsWithdrawn) {

@@ -2,9 +2,9 @@
 // 370 mm high) filled level, a lid on the surface loaded in 10 kg steps to 50 kg and unloaded in
 // 10 kg steps, three cycles; bulk stiffness = the mean slope of load against lid displacement of
 // the loading branches of cycles 2 and 3. The loads are the weights on the lid (the lever's
-// ratio is not given, so 1); in a reduced sample they are scaled with the lid's area so the
-// stress is the study's. The lid is a plane moved by a servo until the force of the particles on
-// it equals the load (quasi-static: the lab waited for the dial gauge to settle).
+// ratio is not given: 1 unless --set lever_ratio=R); in a reduced sample they are scaled with the
+// lid's area so the stress is the study's. The lid is a plane moved by a servo until the force of
+// the particles on it equals the load (quasi-static: the lab waited for the dial gauge to settle).
 #include <cmath>
 
 #include "dem/dem_error.h"
@@ -15,7 +15,19 @@ namespace dem::lab {
 namespace {
 constexpr double kRadius_m = 0.295, kHeight_m = 0.37;
 constexpr double kStepLoad_N = 10 * 9.81;
+
+// The lever between the weights and the lid (the study does not give it): the force on the lid
+// is the weights' times this.
+double lever_ratio(const Params& settings) {
+  const double r = settings.number("lever_ratio", 1.0);
+  if (!(r >= 0.1 && r <= 100))
+    throw DemError(settings.where_of("lever_ratio") + ": must be between 0.1 and 100",
+                   "the force on the lid over the weights' (1: no lever)");
+  return r;
+}
 }  // namespace
+
+void check_compression_settings(const Params& settings) { lever_ratio(settings); }
 
 ExperimentResult compression(const clumplib::Library& lib, const Properties& props,
                              const ExperimentOptions& o, uint64_t seed) {
@@ -71,7 +83,7 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
   const double kn = props.contact.stiffness_estimate_N_m(rmean / 2, 1e-3 * rmean);
   const double k_min = 0.5 * kn, k_max = kn * area / (M_PI * rmean * rmean);
   double k_est = 10 * kn;
-  const double scale_load = (R * R) / (kRadius_m * kRadius_m);
+  const double scale_load = lever_ratio(o.settings) * (R * R) / (kRadius_m * kRadius_m);
   const double preload = 0.05 * kStepLoad_N * scale_load;
   auto hold = [&](double target) {
     int calm = 0;
@@ -127,9 +139,13 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
   }
   ExperimentResult r;
   const double K = mean(slopes);
-  r.scalars = {{"bulk_stiffness_N_m", K},        {"bulk_stiffness_full_size_N_m", K / s},
-               {"stiffening", mean(stiffening)}, {"max_displacement_m", curve.rows[4][3]},
-               {"cylinder_radius_m", R},         {"cylinder_height_m", H}};
+  r.scalars = {{"bulk_stiffness_N_m", K},
+               {"bulk_stiffness_full_size_N_m", K / s},
+               {"stiffening", mean(stiffening)},
+               {"max_displacement_m", curve.rows[4][3]},
+               {"lever_ratio", lever_ratio(o.settings)},
+               {"cylinder_radius_m", R},
+               {"cylinder_height_m", H}};
   r.curves.push_back(curve);
   int n = 0;
   for (int b : run.bodies) n += w.body_active(b);

@@ -26,13 +26,14 @@ struct Entry {
 };
 
 const std::vector<Entry>& registry() {
-  static const std::vector<Entry> table = {{"fill", lab::fill, nullptr},
-                                           {"repose", lab::repose, nullptr},
-                                           {"compression", lab::compression, nullptr},
-                                           {"wall-friction", lab::wall_friction, nullptr},
-                                           {"hopper", lab::hopper, nullptr},
-                                           {"roll-off", lab::roll_off, nullptr},
-                                           {"tunnel", lab::tunnel, lab::check_tunnel_settings}};
+  static const std::vector<Entry> table = {
+      {"fill", lab::fill, nullptr},
+      {"repose", lab::repose, nullptr},
+      {"compression", lab::compression, lab::check_compression_settings},
+      {"wall-friction", lab::wall_friction, nullptr},
+      {"hopper", lab::hopper, nullptr},
+      {"roll-off", lab::roll_off, nullptr},
+      {"tunnel", lab::tunnel, lab::check_tunnel_settings}};
   return table;
 }
 

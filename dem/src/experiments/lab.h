@@ -116,6 +116,8 @@ ExperimentResult roll_off(const clumplib::Library&, const Properties&, const Exp
                           uint64_t seed);
 ExperimentResult tunnel(const clumplib::Library&, const Properties&, const ExperimentOptions&,
                         uint64_t seed);
+// Checks the compression's settings (lever_ratio); throws DemError naming the setting.
+void check_compression_settings(const Params& settings);
 // Reads and checks the tunnel's settings (bed, method, axis, diameter_mm, steps); throws
 // DemError naming the setting.
 void check_tunnel_settings(const Params& settings);
