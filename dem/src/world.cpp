@@ -516,7 +516,6 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
     size_bodies_arrays();
     for (size_t i = 0; i < bodies_.size(); ++i) load_body(i);
   }
-  const size_t S = slot_sphere_.size();
   slot_force_.assign(kin_.size(), Eigen::Vector3d::Zero());
   slot_torque_.assign(kin_.size(), Eigen::Vector3d::Zero());
   pair_elastic_J_ = 0;
@@ -525,16 +524,6 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
   else
     pair_pass_serial();
   add_wall_contacts();
-  // Spatial slots' sums (pairs, then walls) go back to sphere order (scattered stores again);
-  // otherwise they are the bodies' already.
-  if (spatial_slots_) {
-    sphere_force_.resize(pos_.size());
-    sphere_torque_.resize(pos_.size());
-    for (size_t a = 0; a < S; ++a) {
-      sphere_force_[slot_sphere_[a]] = slot_force_[a];
-      sphere_torque_[slot_sphere_[a]] = slot_torque_[a];
-    }
-  }
   for (const auto& [wi, d] : hand_moves_) work_in_J_ -= 0.5 * walls_[wi].force_N.dot(d);
   hand_moves_.clear();
   // The pair forces into the bodies, and in the same pass the step's closing half kick (each
@@ -545,10 +534,13 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
       b.force += slot_force_[i];
       b.torque += slot_torque_[i];
     } else {
+      // Spatial slots' sums (pairs, then walls), gathered in sphere order by the pass over the
+      // bodies (on threads when it is), not copied back to sphere order first.
       for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
-        if (sphere_slot_[k] < 0) continue;
-        b.force += sphere_force_[k];
-        b.torque += sphere_torque_[k];
+        const int a = sphere_slot_[k];
+        if (a < 0) continue;
+        b.force += slot_force_[a];
+        b.torque += slot_torque_[a];
       }
     }
     if (kick_s == 0 || !active_[i] || b.fixed) return true;

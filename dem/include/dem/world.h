@@ -227,7 +227,6 @@ class World {
   // The pair forces summed where the kinematics are (kin_'s index: per slot, or per body), and
   // spatial slots' sums put back in sphere order.
   std::vector<Eigen::Vector3d> slot_force_, slot_torque_;
-  std::vector<Eigen::Vector3d> sphere_force_, sphere_torque_;
   // Per accumulator, its pairs in ascending order: n where it is i's, -n - 1 where it is j's.
   double pair_elastic_J_ = 0;  // the pair contacts' springs, on energy-check steps
   std::vector<std::array<Eigen::Vector3d, 3>> moved_triangles_;  // a moving wall, this step
