@@ -572,26 +572,30 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
   }
 }
 
+inline bool World::update_touching(size_t n, int H) {
+  Pair& p = pairs_[n];
+  double dist2, sum;
+  if (spatial_slots_) {  // centre and radius side by side: one load per sphere
+    const Eigen::Vector4d &A = slot_x_[p.a], &B = slot_x_[p.b];
+    dist2 = (B - A).head<3>().squaredNorm(), sum = A[3] + B[3];
+  } else {
+    dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm();
+    sum = slot_const_[p.a].r + slot_const_[p.b].r;
+  }
+  const bool t = dist2 < sum * sum && dist2 > 0;
+  if (p.touching && !t)  // the contact ended: it forgets its history
+    std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
+  p.touching = t;
+  return t;
+}
+
 size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
   // Branch-free: in a dense bed touching and not alternate unpredictably.
   const int H = law_.history_size();
   size_t count = 0;
   for (size_t n = n0; n < n1; ++n) {
-    Pair& p = pairs_[n];
-    double dist2, sum;
-    if (spatial_slots_) {  // centre and radius side by side: one load per sphere
-      const Eigen::Vector4d &A = slot_x_[p.a], &B = slot_x_[p.b];
-      dist2 = (B - A).head<3>().squaredNorm(), sum = A[3] + B[3];
-    } else {
-      dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm();
-      sum = slot_const_[p.a].r + slot_const_[p.b].r;
-    }
-    const bool t = dist2 < sum * sum && dist2 > 0;
-    if (p.touching && !t)  // the contact ended: it forgets its history
-      std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
-    p.touching = t;
     touching[count] = n;
-    count += t;
+    count += update_touching(n, H);
   }
   return count;
 }
@@ -706,23 +710,13 @@ void World::pair_pass_threaded() {
   if (ranges_threads_ != threads) partition_pairs(threads);
   cross_force_.resize(cross_.size());
   const int H = law_.history_size();
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, cross_.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t c = r.begin(); c < r.end(); ++c) {
-          const size_t n = cross_[c];
-          Pair& p = pairs_[n];
-          const double dist2 = spatial_slots_
-                                   ? (slot_x_[p.b] - slot_x_[p.a]).head<3>().squaredNorm()
-                                   : (pos_[p.j] - pos_[p.i]).squaredNorm();
-          const double sum = slot_const_[p.a].r + slot_const_[p.b].r;
-          const bool t = dist2 < sum * sum && dist2 > 0;
-          if (p.touching && !t)
-            std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
-          p.touching = t;
-          cross_force_[c].active = false;
-          if (t) pair_contact(n, cross_force_[c]);
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, cross_.size(), 64),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t c = r.begin(); c < r.end(); ++c) {
+                        cross_force_[c].active = false;
+                        if (update_touching(cross_[c], H)) pair_contact(cross_[c], cross_force_[c]);
+                      }
+                    });
   const bool energy = energy_step();
   if (energy) pair_energy_.resize(pairs_.size());
   std::vector<size_t> counts(threads, 0);

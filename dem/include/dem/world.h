@@ -165,6 +165,8 @@ class World {
   // Which of pairs [n0, n1) touch (their indices into `touching`, returns how many); those that
   // stopped touching forget their history.
   static constexpr size_t kPairChunk = 256;
+  // Pair n's touching flag from today's positions (a contact that ended forgets its history).
+  bool update_touching(size_t n, int history_size);
   size_t touching_pairs(size_t n0, size_t n1, size_t* touching);
   // One touching contact: its force on i, the torques on i and j about their centres of mass and
   // (on energy-check steps) the energy its springs hold.
@@ -224,10 +226,9 @@ class World {
   std::vector<SlotKin> kin_;             // per slot (spatial slots), else per body
   std::vector<SlotConst> slot_const_;
   bool spatial_slots_ = false;  // slots cell by cell (else in the spheres' own order)
-  // The pair forces summed where the kinematics are (kin_'s index: per slot, or per body), and
-  // spatial slots' sums put back in sphere order.
+  // The pair and wall forces summed where the kinematics are (kin_'s index: per slot, or per
+  // body).
   std::vector<Eigen::Vector3d> slot_force_, slot_torque_;
-  // Per accumulator, its pairs in ascending order: n where it is i's, -n - 1 where it is j's.
   double pair_elastic_J_ = 0;  // the pair contacts' springs, on energy-check steps
   std::vector<std::array<Eigen::Vector3d, 3>> moved_triangles_;  // a moving wall, this step
   std::vector<Eigen::Vector3d> omega_;  // angular velocities of this step's force pass
