@@ -93,6 +93,36 @@ TEST(Surrogate, AFamilyWithOneRunBorrowsTheBaselinesSlopes) {
   EXPECT_NEAR(s.leverage("repose.angle_deg", own[0].micro), 1.0, 1e-9);
 }
 
+// One step along kn in which the bulk stiffness fell, by less than its seed noise: Bayes's rule
+// weighs the runs' slope against the physical prior's (0.8 +- 0.3 per e-fold) by their
+// information, S_xx / noise^2 against 1 / sd^2, and the posterior rises as the prior does.
+// Without a noise the runs alone speak.
+TEST(Surrogate, APhysicalPriorWeighsANoisySlopeAgainstItselfAsBayesRuleDoes) {
+  std::vector<dem::LabRun> runs(2);
+  const double kn[] = {1e6, 1.6e6}, k_bulk[] = {1.0e6, 0.9e6};
+  for (int i = 0; i < 2; ++i) {
+    runs[i].micro.kn_N_m = kn[i];
+    runs[i].lab.value["compression.bulk_stiffness_full_size_N_m"] = k_bulk[i];
+  }
+  const std::vector<dem::FreeParameter> p = {dem::free_parameter("kn_N_m")};
+  const std::vector<std::string> keys = {"compression.bulk_stiffness_full_size_N_m"};
+  double b0, sd;
+  ASSERT_TRUE(dem::slope_prior(keys[0], "kn_N_m", b0, sd));
+  EXPECT_EQ(b0, 0.8);
+  const double data = std::log(0.9) / std::log(1.6);  // the runs' slope: falling
+  EXPECT_NEAR(dem::Surrogate::fit(runs, p, keys, nullptr).slope(keys[0], "kn_N_m"), data, 1e-12);
+  // One seed's noise: 30 % of the mean stiffness, in log units 0.3.
+  const dem::SeedNoise noise = {{keys[0], 0.3 * 0.95e6}};
+  const double sxx = 2 * std::pow(0.5 * std::log(1.6), 2), lambda = 0.3 * 0.3 / (sd * sd);
+  const double posterior = (sxx * data + lambda * b0) / (sxx + lambda);
+  const auto s = dem::Surrogate::fit(runs, p, keys, nullptr, &noise);
+  EXPECT_NEAR(s.slope(keys[0], "kn_N_m"), posterior, 1e-9);
+  EXPECT_GT(posterior, 0.3);
+  // Friction shapes the packing: how the angle of repose moves with it is the runs' to say.
+  EXPECT_FALSE(dem::slope_prior("repose.angle_deg", "friction", b0, sd));
+  EXPECT_FALSE(dem::slope_prior("repose.angle_deg", "wall_friction", b0, sd));
+}
+
 // The main job hands the calibration's lab runs to the diagnosis through calibration.json.
 TEST(LabRuns, JsonRoundTripKeepsEveryMicropropertyModelChoiceAndResponse) {
   dem::LabRun r;
@@ -342,7 +372,9 @@ dem::Diagnosis diagnose_hidden(const std::string& change, uint64_t seed) {
 
 // A diagnosis at 40 clumps takes about 20 lab runs, 5 to 10 minutes on two cores: too long for
 // the default suite (docs/calibration.md). These run when ROCKCLUMP_LONG_TESTS is set, and
-// bench/bench_diagnose.sh runs larger versions.
+// bench/bench_diagnose.sh runs larger versions. At 40 clumps the Hertzian and the rolling
+// resistance truths are not found today: the lab's seed noise at that size hides the first and
+// lets wall friction stand in for the second (docs/calibration.md has the runs).
 bool long_tests() { return std::getenv("ROCKCLUMP_LONG_TESTS") != nullptr; }
 
 // The held-out gain on one response: the error falls by more than its noise band.

@@ -46,19 +46,36 @@ using SeedNoise = std::map<std::string, double>;
 // prediction): sqrt(u_measured^2 + share noise^2).
 double residual_sigma(const Response& r, const SeedNoise& noise, double share);
 
+// What physics says of a response's slope in a parameter before any run (docs/calibration.md):
+// in the stiff limit (overlaps a tiny fraction of a particle's size, as at every stiffness the
+// calibration reaches) the packing's geometry depends on neither the particle density nor the
+// contact stiffness, since every force scales with the weight and the stiffness drops out;
+// the bulk density is then proportional to the particle density, the bulk stiffness nearly
+// proportional to kn (less the rearrangements, which do not scale: 0.68 measured) and to
+// E^(2/3) for Hertzian contacts (K ~ E^2/3 F^1/3). Friction shapes the packing itself, and how
+// much is what the runs measure: it has no prior. Slopes are d(transformed response)/
+// d(coordinate), as in Surrogate::slope. Output: true with the prior's mean and standard
+// deviation, false when physics says nothing.
+bool slope_prior(const std::string& key, const std::string& param, double& mean, double& sd);
+
 // A linear model of each response in the free parameters' coordinates (log or linear), fitted
 // by weighted least squares to runs (a run's weight is its number of seeds); responses in
 // *_kg_m3, *_N_m and *_kg_s are modelled in log. Near the runs, its prediction averages their
 // noise: a response's prediction at m has the variance noise^2 * leverage(m) (one seed's
-// variance times x' (X' W X)^-1 x, x the design row at m).
+// variance times x' (X' W X + P)^-1 x, x the design row at m). With the seed noise known, the
+// slopes with a physical prior (slope_prior) are the posterior's: the runs' evidence weighed
+// against the prior's (P = noise^2 / sd^2 on those slopes), so that one step along kn whose
+// bulk stiffness moved less than its seed noise cannot give that stiffness a falling slope.
 class Surrogate {
  public:
   // Inputs: runs, parameters, response keys; `known` (may be null): a surrogate whose slopes
   // are taken for the parameters it has, so that a model family with only a few runs of its
   // own (an extension) fits just its intercepts and its new parameters' slopes (the known
-  // slopes' own uncertainty is not carried). Throws DemError when no run measured a key.
+  // slopes' own uncertainty is not carried); `noise` (may be null or lack a key: then no
+  // prior for that response). Throws DemError when no run measured a key.
   static Surrogate fit(const std::vector<LabRun>& runs, const std::vector<FreeParameter>& params,
-                       const std::vector<std::string>& keys, const Surrogate* known);
+                       const std::vector<std::string>& keys, const Surrogate* known,
+                       const SeedNoise* noise = nullptr);
   double predict(const std::string& key, const Microproperties& m) const;
   double leverage(const std::string& key, const Microproperties& m) const;
   // d(transformed response)/d(coordinate) for a parameter, 0 when unknown.

@@ -225,7 +225,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
   Microproperties best = initial;
   LabResult best_lab = c.initial_lab;
   for (int round = 1; round <= o.max_rounds; ++round) {
-    const Surrogate s = Surrogate::fit(family, free, keys, known);
+    const Surrogate s = Surrogate::fit(family, free, keys, known, &o.noise);
     // Weighted least squares on the surrogate, with a weak prior towards the start (a factor
     // of e^1.5 in log parameters, 0.5 in linear ones) so that a parameter no response pins
     // stays where it was instead of drifting.
@@ -285,6 +285,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
       worst = std::max(worst, std::abs(z_score(*r, verified.lab.value.at(r->key()),
                                                residual_sigma(*r, o.noise, 1.0 / o.lab.seeds))));
     c.log.push_back(line + fmt(" (surrogate chi2 %.3g; verified: worst |z| %.2f)", fmin, worst));
+    if (o.lab.progress) o.lab.progress(c.log.back());
     best = m;
     best_lab = verified.lab;
     if (worst < 2) {

@@ -58,7 +58,7 @@ void evaluate(ModelFit& f, const std::vector<LabRun>& family, const Surrogate* k
   for (const auto& n : f.free) free.push_back(free_parameter(n));
   std::vector<std::string> keys;
   for (const Response& r : d.responses) keys.push_back(r.key());
-  const Surrogate s = Surrogate::fit(family, free, keys, known);
+  const Surrogate s = Surrogate::fit(family, free, keys, known, &noise);
   // Relative sigma for responses modelled in log.
   auto scale = [](const Response& r) { return log_response(r.key()) ? std::abs(r.value) : 1.0; };
   std::map<std::string, double> sigma_t;
@@ -224,7 +224,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
   out.baseline.free = base_free;
   out.baseline.fit_keys = base_fit;
   out.baseline.converged = base.converged;
-  const Surrogate base_surrogate = Surrogate::fit(runs, free, keys, nullptr);
+  const Surrogate base_surrogate = Surrogate::fit(runs, free, keys, nullptr, &out.noise);
   // The noise pooled: the start's seed-to-seed spread (seeds - 1 degrees of freedom) with the
   // scatter of all the baseline's runs about the surrogate (runs - fitted coefficients degrees
   // of freedom, each run weighed by its seeds). Two seeds alone give a spread that is often off

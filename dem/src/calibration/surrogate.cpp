@@ -11,8 +11,29 @@
 
 namespace dem {
 
+bool slope_prior(const std::string& key, const std::string& param, double& mean, double& sd) {
+  // Per e-fold of the parameter, in the response's transformed units (log for bulk density,
+  // stiffness and discharge rates; degrees, fractions and coefficients as they are).
+  auto prior = [&](double m, double s) {
+    mean = m, sd = s;
+    return true;
+  };
+  const bool density = param == "particle_density_kg_m3";
+  if (!density && param != "kn_N_m" && param != "youngs_modulus_Pa") return false;
+  const std::string test = key.substr(0, key.find('.'));
+  if (key == "compression.bulk_stiffness_full_size_N_m")
+    return prior(param == "kn_N_m" ? 0.8 : param == "youngs_modulus_Pa" ? 2.0 / 3 : 0, 0.3);
+  if (key == "compression.stiffening") return prior(0, 0.2);  // the curve's shape
+  if (key == "fill.bulk_density_kg_m3" || test == "hopper") return prior(density ? 1 : 0, 0.03);
+  if (key == "fill.porosity" || key == "roll-off.rolled_fraction") return prior(0, 0.01);
+  if (key == "wall-friction.friction_coefficient") return prior(0, 0.02);
+  if (key == "repose.angle_deg" || key == "roll-off.angle_deg") return prior(0, 1.0);
+  return false;
+}
+
 Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<FreeParameter>& params,
-                         const std::vector<std::string>& keys, const Surrogate* known) {
+                         const std::vector<std::string>& keys, const Surrogate* known,
+                         const SeedNoise* noise) {
   Surrogate s;
   s.params_ = params;
   for (const std::string& key : keys) {
@@ -44,14 +65,39 @@ Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<Free
       y(r) = yr;
       w(r) = std::max(1, run.lab.seeds);
     }
-    // Centred columns: an unvaried parameter is a zero column and gets slope 0.
+    // Centred columns: an unvaried parameter is a zero column and gets slope 0 (or its prior's
+    // mean).
     model.centre.assign(m - 1, 0.0);
     for (int j = 0; j + 1 < m; ++j) {
       model.centre[j] = A.col(1 + j).mean();
       A.col(1 + j).array() -= model.centre[j];
     }
-    const Eigen::MatrixXd Aw = w.array().sqrt().matrix().asDiagonal() * A;
-    const Eigen::VectorXd yw = w.array().sqrt().matrix().asDiagonal() * y;
+    // One seed's noise in the transformed response (relative for a log response).
+    double noise_t = 0;
+    if (noise && noise->count(key)) {
+      double mean_value = 0;
+      for (const LabRun* r : have) mean_value += std::abs(r->lab.value.at(key)) / n;
+      noise_t = log_response(key) ? noise->at(key) / std::max(mean_value, 1e-300) : noise->at(key);
+    }
+    // The priors as extra rows, in units of one seed's variance: weight noise^2 / sd^2.
+    std::vector<std::pair<int, double>> prior_rows;  // column, mean
+    std::vector<double> prior_weight;
+    for (int j = 0; j + 1 < m && noise_t > 0; ++j) {
+      double b0, sd;
+      if (!slope_prior(key, params[model.unknown[j]].name, b0, sd)) continue;
+      prior_rows.push_back({1 + j, b0});
+      prior_weight.push_back(noise_t * noise_t / (sd * sd));
+    }
+    const int np = static_cast<int>(prior_rows.size());
+    Eigen::MatrixXd Aw = Eigen::MatrixXd::Zero(n + np, m);
+    Eigen::VectorXd yw = Eigen::VectorXd::Zero(n + np);
+    Aw.topRows(n) = w.array().sqrt().matrix().asDiagonal() * A;
+    yw.head(n) = w.array().sqrt().matrix().asDiagonal() * y;
+    for (int p = 0; p < np; ++p) {
+      const double s_w = std::sqrt(prior_weight[p]);
+      Aw(n + p, prior_rows[p].first) = s_w;
+      yw(n + p) = s_w * prior_rows[p].second;
+    }
     const Eigen::VectorXd x = Aw.completeOrthogonalDecomposition().solve(yw);
     model.inverse = (Aw.transpose() * Aw).completeOrthogonalDecomposition().pseudoInverse();
     model.coef.assign(1 + params.size(), 0.0);
