@@ -162,11 +162,11 @@ class World {
     double elastic_J;
     bool active;
   };
-  // Which of pairs [n0, n1) touch (their indices into `touching`, returns how many); those that
-  // stopped touching forget their history.
   static constexpr size_t kPairChunk = 256;
   // Pair n's touching flag from today's positions (a contact that ended forgets its history).
   bool update_touching(size_t n, int history_size);
+  // Which of pairs [n0, n1) touch (their indices into `touching`, returns how many); those that
+  // stopped touching forget their history.
   size_t touching_pairs(size_t n0, size_t n1, size_t* touching);
   // One touching contact: its force on i, the torques on i and j about their centres of mass and
   // (on energy-check steps) the energy its springs hold.

@@ -80,23 +80,24 @@ Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<Free
       noise_t = log_response(key) ? noise->at(key) / std::max(mean_value, 1e-300) : noise->at(key);
     }
     // The priors as extra rows, in units of one seed's variance: weight noise^2 / sd^2.
-    std::vector<std::pair<int, double>> prior_rows;  // column, mean
-    std::vector<double> prior_weight;
+    struct PriorRow {
+      int column;
+      double mean, root_weight;
+    };
+    std::vector<PriorRow> priors;
     for (int j = 0; j + 1 < m && noise_t > 0; ++j) {
       double b0, sd;
-      if (!slope_prior(key, params[model.unknown[j]].name, b0, sd)) continue;
-      prior_rows.push_back({1 + j, b0});
-      prior_weight.push_back(noise_t * noise_t / (sd * sd));
+      if (slope_prior(key, params[model.unknown[j]].name, b0, sd))
+        priors.push_back({1 + j, b0, noise_t / sd});
     }
-    const int np = static_cast<int>(prior_rows.size());
+    const int np = static_cast<int>(priors.size());
     Eigen::MatrixXd Aw = Eigen::MatrixXd::Zero(n + np, m);
     Eigen::VectorXd yw = Eigen::VectorXd::Zero(n + np);
     Aw.topRows(n) = w.array().sqrt().matrix().asDiagonal() * A;
     yw.head(n) = w.array().sqrt().matrix().asDiagonal() * y;
     for (int p = 0; p < np; ++p) {
-      const double s_w = std::sqrt(prior_weight[p]);
-      Aw(n + p, prior_rows[p].first) = s_w;
-      yw(n + p) = s_w * prior_rows[p].second;
+      Aw(n + p, priors[p].column) = priors[p].root_weight;
+      yw(n + p) = priors[p].root_weight * priors[p].mean;
     }
     const Eigen::VectorXd x = Aw.completeOrthogonalDecomposition().solve(yw);
     model.inverse = (Aw.transpose() * Aw).completeOrthogonalDecomposition().pseudoInverse();
