@@ -54,22 +54,28 @@ uint64_t wall_key(int sphere, int wall, int feature) {
 
 // The turn per step is about 1e-4 rad, where the Taylor series of sin and cos are exact to far
 // below one ulp: to x^5 and x^6 for |x| < 1e-3 (the next terms are under 1e-21 of the result),
-// to x^9 and x^10 for |x| < 1e-2 (under 1e-27); larger angles go to libm. One half angle gives
-// both the quaternion and the rotation of Lb.
-void sin_cos(double x, double& s, double& c) {
+// to x^9 and x^10 for |x| < 1e-2 (under 1e-27); larger angles go to libm. Given x^2, this
+// returns sin(x)/x and cos(x): both are series in x^2, so a small turn needs no square root.
+void sinc_cos(double x2, double& sinc, double& c) {
   constexpr double k3 = 1.0 / 6, k5 = 1.0 / 20, k7 = 1.0 / 42, k9 = 1.0 / 72;
   constexpr double k2 = 1.0 / 2, k4 = 1.0 / 12, k6 = 1.0 / 30, k8 = 1.0 / 56, k10 = 1.0 / 90;
-  const double x2 = x * x;
   if (x2 < 1e-6) {
-    s = x * (1 - x2 * k3 * (1 - x2 * k5));
+    sinc = 1 - x2 * k3 * (1 - x2 * k5);
     c = 1 - x2 * k2 * (1 - x2 * k4 * (1 - x2 * k6));
   } else if (x2 < 1e-4) {
-    s = x * (1 - x2 * k3 * (1 - x2 * k5 * (1 - x2 * k7 * (1 - x2 * k9))));
+    sinc = 1 - x2 * k3 * (1 - x2 * k5 * (1 - x2 * k7 * (1 - x2 * k9)));
     c = 1 - x2 * k2 * (1 - x2 * k4 * (1 - x2 * k6 * (1 - x2 * k8 * (1 - x2 * k10))));
   } else {
-    s = std::sin(x);
+    const double x = std::sqrt(x2);
+    sinc = std::sin(x) / x;
     c = std::cos(x);
   }
+}
+
+void sin_cos(double x, double& s, double& c) {
+  double sinc;
+  sinc_cos(x * x, sinc, c);
+  s = x * sinc;
 }
 
 // One rotation of the symplectic splitting for the free rigid body (Dullweber, Leimkuhler &
@@ -138,7 +144,8 @@ int World::add_body(const BodySpec& s) {
   b.L = R * b.principal_moments_kgm2.cwiseProduct(R.transpose() * s.angular_velocity_rad_s);
   b.first_sphere = static_cast<int>(local_.size());
   b.sphere_count = static_cast<int>(s.spheres.size());
-  const int index = static_cast<int>(bodies_.size());
+  const int index = static_cast<int>(bodies_.size());  // kept last, whatever the order
+  const int id = static_cast<int>(body_id_.size());
   for (const auto& sp : s.spheres) {
     if (!(sp.radius_m > 0))
       throw DemError("a sphere's radius must be positive", "check the body's spheres");
@@ -146,13 +153,56 @@ int World::add_body(const BodySpec& s) {
     local_.push_back(loc);
     radius_.push_back(sp.radius_m);
     sphere_body_.push_back(index);
+    sphere_at_.push_back(static_cast<int>(sphere_id_.size()));
+    sphere_id_.push_back(static_cast<int>(sphere_id_.size()));
     b.bounding_radius_m = std::max(b.bounding_radius_m, loc.norm() + sp.radius_m);
   }
   bodies_.push_back(b);
   active_.push_back(1);
+  body_id_.push_back(id);
+  body_at_.push_back(index);
   pos_.resize(local_.size());
   started_ = false;
-  return index;
+  return id;
+}
+
+std::vector<int> World::index_order() const { return body_at_; }
+
+std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
+  bool same = true;
+  for (size_t p = 0; p < new_to_old.size() && same; ++p)
+    same = new_to_old[p] == static_cast<int>(p);
+  if (same) return {};
+  const size_t nb = bodies_.size(), ns = local_.size();
+  std::vector<Body> bodies(nb);
+  std::vector<char> active(nb), lone(lone_.size() == nb ? nb : 0);
+  std::vector<int> body_id(nb), sphere_id(ns), sphere_body(ns), old_to_new(ns);
+  std::vector<Eigen::Vector3d> local(ns), pos(ns), at_build(pos_at_build_.size() == ns ? ns : 0);
+  std::vector<double> radius(ns);
+  int k = 0;
+  for (size_t p = 0; p < nb; ++p) {
+    const int o = new_to_old[p];
+    bodies[p] = bodies_[o];
+    active[p] = active_[o];
+    if (!lone.empty()) lone[p] = lone_[o];
+    body_id[p] = body_id_[o];
+    bodies[p].first_sphere = k;
+    for (int j = bodies_[o].first_sphere; j < bodies_[o].first_sphere + bodies_[o].sphere_count;
+         ++j, ++k) {
+      old_to_new[j] = k;
+      local[k] = local_[j], pos[k] = pos_[j], radius[k] = radius_[j];
+      if (!at_build.empty()) at_build[k] = pos_at_build_[j];
+      sphere_id[k] = sphere_id_[j], sphere_body[k] = static_cast<int>(p);
+    }
+  }
+  bodies_.swap(bodies), active_.swap(active), body_id_.swap(body_id);
+  if (!lone.empty()) lone_.swap(lone);
+  local_.swap(local), pos_.swap(pos), radius_.swap(radius), sphere_id_.swap(sphere_id);
+  sphere_body_.swap(sphere_body);
+  if (!at_build.empty()) pos_at_build_.swap(at_build);
+  for (size_t p = 0; p < nb; ++p) body_at_[body_id_[p]] = static_cast<int>(p);
+  for (size_t j = 0; j < ns; ++j) sphere_at_[sphere_id_[j]] = static_cast<int>(j);
+  return old_to_new;
 }
 
 int World::add_wall(const Wall& w) {
@@ -170,16 +220,18 @@ int World::add_wall(const Wall& w) {
 }
 
 void World::remove_body(int b) {
-  active_[b] = 0;
+  active_[body_at_[b]] = 0;
   energy_started_ = false;
   rebuild_neighbours();
 }
 
 Eigen::Vector3d World::own_origin(int b) const {
-  return bodies_[b].x + bodies_[b].q * bodies_[b].own_origin_principal;
+  const Body& B = bodies_[body_at_[b]];
+  return B.x + B.q * B.own_origin_principal;
 }
 Eigen::Quaterniond World::own_orientation(int b) const {
-  return (bodies_[b].q * bodies_[b].q_own).normalized();
+  const Body& B = bodies_[body_at_[b]];
+  return (B.q * B.q_own).normalized();
 }
 
 double World::critical_time_step_s() const {
@@ -284,7 +336,8 @@ void World::rebuild_neighbours() {
   const int H = law_.history_size();
   std::unordered_map<uint64_t, size_t> keep;  // touching pair -> its old history offset
   for (size_t n = 0; n < pairs_.size(); ++n)
-    if (pairs_[n].touching) keep.emplace(pair_key(pairs_[n].i, pairs_[n].j), n * H);
+    if (pairs_[n].touching)
+      keep.emplace(pair_key(sphere_id_[pairs_[n].i], sphere_id_[pairs_[n].j]), n * H);
   const std::vector<double> old_history = std::move(pair_history_);
   pairs_.clear();
   pair_history_.clear();
@@ -318,9 +371,10 @@ void World::rebuild_neighbours() {
     return Eigen::Vector3i(c[0], c[1], c[2]);
   };
   const int ncell = dims.prod();
+  // Counted in index order, so that the cells' order does not depend on the kept order.
   std::vector<int> head(ncell + 1, 0), order(n);
   std::vector<int> cid(n, -1);
-  for (size_t k = 0; k < n; ++k) {
+  for (const int k : sphere_at_) {
     if (!active_[sphere_body_[k]]) continue;
     const Eigen::Vector3i c = cell_of(pos_[k]);
     cid[k] = c.x() + dims.x() * (c.y() + dims.y() * c.z());
@@ -328,8 +382,8 @@ void World::rebuild_neighbours() {
   }
   for (int c = 0; c < ncell; ++c) head[c + 1] += head[c];
   std::vector<int> fill(head.begin(), head.end() - 1);
-  for (size_t k = 0; k < n; ++k)
-    if (cid[k] >= 0) order[fill[cid[k]]++] = static_cast<int>(k);
+  for (const int k : sphere_at_)
+    if (cid[k] >= 0) order[fill[cid[k]]++] = k;
   // The pairs: each within reach once (c < s in cell order).
   for (int c = 0; c < head[ncell]; ++c) {
     const int k = order[c];
@@ -345,7 +399,8 @@ void World::rebuild_neighbours() {
             if (sphere_body_[j] == sphere_body_[k]) continue;
             const double reach = radius_[k] + radius_[j] + skin_;
             if ((pos_[j] - pos_[k]).squaredNorm() > reach * reach) continue;
-            pairs_.push_back(Pair{std::min(k, j), std::max(k, j), 0, 0, false});
+            pairs_.push_back(sphere_id_[k] < sphere_id_[j] ? Pair{k, j, 0, 0, false}
+                                                           : Pair{j, k, 0, 0, false});
           }
         }
   }
@@ -358,6 +413,25 @@ void World::rebuild_neighbours() {
   const bool spatial = static_cast<size_t>(slots) >= settings_.spatial_min_spheres &&
                        pairs_.size() >= 2 * static_cast<size_t>(slots);
   spatial_slots_ = spatial;
+  // The bodies kept in the slots' order (each where its first sphere is), or in index order.
+  std::vector<int> new_to_old;
+  if (spatial && settings_.bodies_in_space_order) {
+    std::vector<char> placed(bodies_.size(), 0);
+    for (int c = 0; c < slots; ++c) {
+      const int b = sphere_body_[order[c]];
+      if (!placed[b]) placed[b] = 1, new_to_old.push_back(b);
+    }
+    for (const int b : body_at_)
+      if (!placed[b]) new_to_old.push_back(b);
+  } else {
+    new_to_old = index_order();
+  }
+  const std::vector<int> moved = reorder_bodies(new_to_old);
+  if (!moved.empty()) {
+    for (int c = 0; c < slots; ++c) order[c] = moved[order[c]];
+    for (Pair& p : pairs_) p.i = moved[p.i], p.j = moved[p.j];
+    sphere_slot_.assign(n, -1);
+  }
   slot_sphere_.assign(order.begin(), order.begin() + slots);
   if (!spatial) std::sort(slot_sphere_.begin(), slot_sphere_.end());
   slot_const_.resize(slots);
@@ -379,7 +453,7 @@ void World::rebuild_neighbours() {
   // checkpoint keeps those positions so a resumed run rebuilds the same.
   pair_history_.assign(pairs_.size() * H, 0.0);
   for (size_t n = 0; n < pairs_.size(); ++n) {
-    auto it = keep.find(pair_key(pairs_[n].i, pairs_[n].j));
+    auto it = keep.find(pair_key(sphere_id_[pairs_[n].i], sphere_id_[pairs_[n].j]));
     if (it == keep.end()) continue;
     pairs_[n].touching = true;
     std::copy(old_history.begin() + it->second, old_history.begin() + it->second + H,
@@ -561,11 +635,12 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
     for (size_t i = 0; i < bodies_.size(); ++i) finite = close(i) && finite;
   }
   if (finite) return;
-  for (size_t i = 0; i < bodies_.size(); ++i) {  // the first one, whatever the threads
+  for (size_t id = 0; id < bodies_.size(); ++id) {  // the first one, whatever the threads
+    const size_t i = body_at_[id];
     const Body& b = bodies_[i];
     if (active_[i] && !b.fixed && (!b.x.allFinite() || !b.v.allFinite() || !b.L.allFinite())) {
       std::ostringstream m;
-      m << "body " << i << " has a non-finite position or velocity at t = " << time_ << " s";
+      m << "body " << id << " has a non-finite position or velocity at t = " << time_ << " s";
       throw DemError(m.str(),
                      "the simulation blew up: reduce the time step or check the properties");
     }
@@ -582,7 +657,9 @@ inline bool World::update_touching(size_t n, int H) {
     dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm();
     sum = slot_const_[p.a].r + slot_const_[p.b].r;
   }
-  const bool t = dist2 < sum * sum && dist2 > 0;
+  // Both tests and the flag by arithmetic on bools, not branches: touching or not is a coin
+  // toss in a dense bed, and a mispredicted branch per pair cost more than the test.
+  const bool t = (dist2 < sum * sum) & (dist2 > 0);
   if (p.touching && !t)  // the contact ended: it forgets its history
     std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
   p.touching = t;
@@ -616,8 +693,8 @@ void World::pair_contact(size_t n, PairForce& out) {
   if (in.overlap_m > settings_.max_overlap_fraction * std::min(Ac.r, Bc.r)) {
     std::ostringstream m;
     m << "overlap of " << 100 * in.overlap_m / std::min(Ac.r, Bc.r)
-      << " % of a sphere's radius between body " << sphere_body_[p.i] << " and body "
-      << sphere_body_[p.j] << " at t = " << time_ << " s";
+      << " % of a sphere's radius between body " << body_id_[sphere_body_[p.i]] << " and body "
+      << body_id_[sphere_body_[p.j]] << " at t = " << time_ << " s";
     throw DemError(
         m.str(),
         "the time step is too large for the stiffness, the bodies were created overlapping, "
@@ -875,8 +952,8 @@ void World::add_wall_contacts() {
         const SlotKin& B = kin_[kb];
         if (h.overlap > settings_.max_overlap_fraction * r) {
           std::ostringstream m;
-          m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body " << b
-            << " and wall '" << (w.name.empty() ? std::to_string(wi) : w.name)
+          m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body "
+            << body_id_[b] << " and wall '" << (w.name.empty() ? std::to_string(wi) : w.name)
             << "' at t = " << time_ << " s";
           throw DemError(
               m.str(),
@@ -892,7 +969,7 @@ void World::add_wall_contacts() {
         in.w_rel = B.w - w.motion.angular_velocity_rad_s;
         in.friction = w.friction;
         in.dt_s = dt_;
-        const uint64_t key = wall_key(static_cast<int>(k), static_cast<int>(wi), h.feature_id);
+        const uint64_t key = wall_key(sphere_id_[k], static_cast<int>(wi), h.feature_id);
         WallContact* c = nullptr;
         // Where the last step's list says it is (or one further on: a contact before it ended).
         for (int ahead = 0; ahead < 2 && !c && cursor + ahead < wall_order_.size(); ++ahead)
@@ -931,13 +1008,17 @@ void World::add_wall_contacts() {
 namespace {
 
 // An isotropic body (a sphere) over dt: omega = L / I is constant between kicks, so one exact
-// rotation (the quaternion of a turn by phi about u is (cos phi/2, sin phi/2 u)). L is not zero.
+// rotation (the quaternion of a turn by phi about u is (cos phi/2, sin phi/2 u)). With
+// a = dt / (2 I), phi/2 = a |L| and sin(phi/2) u = a sinc(phi/2) L: from |L|^2 alone, no square
+// root. The product of two unit quaternions is a unit one to rounding (|q|^2 = 1 + e, e ~ 1e-16),
+// so one Newton step for 1/sqrt(|q|^2), (3 - |q|^2) / 2, renormalises it to O(e^2).
 void turn_isotropic(Body& b, double dt) {
-  const double L = b.L.norm();
-  double sh, ch;
-  sin_cos(0.5 * dt * L / b.principal_moments_kgm2[0], sh, ch);
-  const Eigen::Vector3d u = (sh / L) * b.L;
-  b.q = (Eigen::Quaterniond(ch, u.x(), u.y(), u.z()) * b.q).normalized();
+  const double a = 0.5 * dt / b.principal_moments_kgm2[0];
+  double sinc, ch;
+  sinc_cos(a * a * b.L.squaredNorm(), sinc, ch);
+  const Eigen::Vector3d u = (a * sinc) * b.L;
+  b.q = Eigen::Quaterniond(ch, u.x(), u.y(), u.z()) * b.q;
+  b.q.coeffs() *= 0.5 * (3.0 - b.q.squaredNorm());
 }
 
 }  // namespace
@@ -1122,13 +1203,17 @@ double World::kinetic_energy_J() const {
 }
 
 World::State World::save_state() const {
+  // In index order, the spheres counted so, whatever order the world keeps them in.
   State s;
-  s.bodies = bodies_;
-  s.active = active_;
+  for (const int b : body_at_) {
+    s.bodies.push_back(bodies_[b]);
+    s.bodies.back().first_sphere = sphere_id_[bodies_[b].first_sphere];
+    s.active.push_back(active_[b]);
+  }
   const int H = law_.history_size();
   for (size_t n = 0; n < pairs_.size(); ++n)
     if (pairs_[n].touching)
-      s.pair_history.push_back({{pairs_[n].i, pairs_[n].j},
+      s.pair_history.push_back({{sphere_id_[pairs_[n].i], sphere_id_[pairs_[n].j]},
                                 std::vector<double>(pair_history_.begin() + n * H,
                                                     pair_history_.begin() + (n + 1) * H)});
   for (const auto& [k, v] : wall_history_) s.wall_history.push_back({k, v.history});
@@ -1136,7 +1221,9 @@ World::State World::save_state() const {
   s.time_s = time_;
   s.steps = steps_;
   s.time_at_build_s = time_at_build_;
-  s.positions_at_build_m = pos_at_build_;
+  for (const int k : sphere_at_)
+    if (static_cast<size_t>(k) < pos_at_build_.size())
+      s.positions_at_build_m.push_back(pos_at_build_[k]);
   return s;
 }
 
@@ -1146,6 +1233,8 @@ void World::load_state(const State& s) {
   if (!started_) start();
   // The saved bodies carry the forces of their step; recomputing them would advance the shear
   // history a second time, so only the neighbour list is rebuilt and the histories put back.
+  // They are in index order: so are the world's until the rebuild.
+  reorder_bodies(index_order());
   bodies_ = s.bodies;
   active_ = s.active;
   energy_started_ = false;
@@ -1167,7 +1256,7 @@ void World::load_state(const State& s) {
   for (const auto& [ij, h] : s.pair_history) hist[pair_key(ij[0], ij[1])] = &h;
   const int H = law_.history_size();
   for (size_t n = 0; n < pairs_.size(); ++n) {
-    auto it = hist.find(pair_key(pairs_[n].i, pairs_[n].j));
+    auto it = hist.find(pair_key(sphere_id_[pairs_[n].i], sphere_id_[pairs_[n].j]));
     if (it == hist.end()) continue;
     pairs_[n].touching = true;
     std::copy(it->second->begin(), it->second->end(), pair_history_.begin() + n * H);

@@ -11,23 +11,24 @@
 namespace {
 
 // A pile of three-sphere clumps and lone spheres settling in a box: dense enough for the slots
-// to go cell by cell once it has fallen, sparse at the start.
-void build(dem::World& w) {
-  int n = 0;
-  for (int k = 0; k < 8; ++k)
-    for (int j = 0; j < 5; ++j)
-      for (int i = 0; i < 5; ++i, ++n) {
-        const Eigen::Vector3d at(0.008 + 0.011 * i + 1e-4 * (n % 3), 0.008 + 0.011 * j,
-                                 0.008 + 0.012 * k);
-        std::vector<clumplib::Sphere> s = {{Eigen::Vector3d::Zero(), 0.005}};
-        if (n % 2)
-          s = {{Eigen::Vector3d(-0.002, 0, 0), 0.004},
-               {Eigen::Vector3d(0.002, 0, 0), 0.004},
-               {Eigen::Vector3d(0, 0.002, 0.001), 0.003}};
-        auto b = dem::sphere_body(s, 2610, at);
-        b.angular_velocity_rad_s = Eigen::Vector3d(n % 5, 1, -(n % 3));
-        w.add_body(b);
-      }
+// to go cell by cell once it has fallen, sparse at the start. The bodies are added in lattice
+// order, or with `scrambled` in an order far from space's (the m-th added is lattice site
+// 77 m mod 200).
+void build(dem::World& w, bool scrambled = false) {
+  for (int m = 0; m < 200; ++m) {
+    const int n = scrambled ? (77 * m) % 200 : m;
+    const int i = n % 5, j = (n / 5) % 5, k = n / 25;
+    const Eigen::Vector3d at(0.008 + 0.011 * i + 1e-4 * (n % 3), 0.008 + 0.011 * j,
+                             0.008 + 0.012 * k);
+    std::vector<clumplib::Sphere> s = {{Eigen::Vector3d::Zero(), 0.005}};
+    if (n % 2)
+      s = {{Eigen::Vector3d(-0.002, 0, 0), 0.004},
+           {Eigen::Vector3d(0.002, 0, 0), 0.004},
+           {Eigen::Vector3d(0, 0.002, 0.001), 0.003}};
+    auto b = dem::sphere_body(s, 2610, at);
+    b.angular_velocity_rad_s = Eigen::Vector3d(n % 5, 1, -(n % 3));
+    w.add_body(b);
+  }
   w.add_wall(testdem::floor_plane(0.5));
   for (int a = 0; a < 2; ++a)
     for (double side : {0.0, 0.062}) {
@@ -89,13 +90,40 @@ TEST(PairPass, AWorldResumedFromItsStateContinuesBitForBit) {
   dem::WorldSettings s = testdem::settings(2e-5);
   s.spatial_min_spheres = 0;
   dem::World whole(dem::ContactLaw::from_params(law()), s);
-  build(whole);
+  build(whole, true);  // kept in space's order, not as added: the resumed world must find it
   whole.run_until(0.05);
   const dem::World::State saved = whole.save_state();
   whole.run_until(0.15);
   dem::World resumed(dem::ContactLaw::from_params(law()), s);
-  build(resumed);
+  build(resumed, true);
   resumed.load_state(saved);
   resumed.run_until(0.15);
   expect_identical(whole, resumed);
+}
+
+TEST(PairPass, KeepingTheBodiesInSpaceOrderChangesNoResultBitForBit) {
+  // The bodies kept cell by cell (their spheres with them) against kept as added: the same sums
+  // in the same order, so the same bits; and the bodies are still found by their index.
+  dem::WorldSettings s = testdem::settings(2e-5);
+  s.spatial_min_spheres = 0;
+  dem::World moved(dem::ContactLaw::from_params(law()), s);
+  s.bodies_in_space_order = false;
+  dem::World kept(dem::ContactLaw::from_params(law()), s);
+  build(moved, true);
+  build(kept, true);
+  moved.run_until(0.1);
+  kept.run_until(0.1);
+  EXPECT_GT(moved.contact_count(), moved.bodies().size());  // dense: slots in space's order
+  expect_identical(moved, kept);
+  ASSERT_EQ(moved.sphere_count(), kept.sphere_count());
+  for (size_t k = 0; k < moved.sphere_count(); ++k) {
+    EXPECT_EQ(moved.sphere_body(k), kept.sphere_body(k));
+    EXPECT_TRUE(same_bits(moved.sphere_position(k), kept.sphere_position(k))) << "sphere " << k;
+  }
+  const dem::World::State a = moved.save_state(), b = kept.save_state();
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  for (size_t i = 0; i < a.bodies.size(); ++i)
+    EXPECT_EQ(a.bodies[i].first_sphere, b.bodies[i].first_sphere);
+  EXPECT_EQ(a.pair_history, b.pair_history);
+  EXPECT_EQ(a.wall_history, b.wall_history);
 }

@@ -87,6 +87,36 @@ struct WorldSettings {
   // The pair pass reads the spheres in space's order (cell by cell) from this many spheres on,
   // when they have at least two pairs each; the result is the same either way, bit for bit.
   size_t spatial_min_spheres = 4096;
+  // With the slots in space's order, keep the bodies so too (the passes over the bodies then
+  // walk the slots forward); the result is the same either way, bit for bit.
+  bool bodies_in_space_order = true;
+};
+
+// The bodies by the index add_body returned, whatever order the world keeps them in (a view:
+// size, [index], and iteration in index order).
+template <class WorldT, class BodyT>
+class BodyView {
+ public:
+  BodyView(WorldT& w) : w_(&w) {}
+  size_t size() const { return w_->body_at_.size(); }
+  bool empty() const { return size() == 0; }
+  BodyT& operator[](size_t id) const { return w_->bodies_[w_->body_at_[id]]; }
+  class iterator {
+   public:
+    iterator(const BodyView* v, size_t id) : v_(v), id_(id) {}
+    BodyT& operator*() const { return (*v_)[id_]; }
+    iterator& operator++() { return ++id_, *this; }
+    bool operator!=(const iterator& o) const { return id_ != o.id_; }
+
+   private:
+    const BodyView* v_;
+    size_t id_;
+  };
+  iterator begin() const { return {this, 0}; }
+  iterator end() const { return {this, size()}; }
+
+ private:
+  WorldT* w_;
 };
 
 class World {
@@ -106,15 +136,15 @@ class World {
   double dt_s() const { return dt_; }
   double critical_time_step_s() const;
   int64_t steps() const { return steps_; }
-  const std::vector<Body>& bodies() const { return bodies_; }
-  std::vector<Body>& bodies() { return bodies_; }
+  BodyView<const World, const Body> bodies() const { return *this; }
+  BodyView<World, Body> bodies() { return *this; }
   const std::vector<Wall>& walls() const { return walls_; }
   std::vector<Wall>& walls() { return walls_; }
   size_t sphere_count() const { return sphere_body_.size(); }
-  // World position of sphere k and its radius.
-  Eigen::Vector3d sphere_position(size_t k) const { return pos_[k]; }
-  double sphere_radius(size_t k) const { return radius_[k]; }
-  int sphere_body(size_t k) const { return sphere_body_[k]; }
+  // World position of sphere k (counted over the bodies in index order) and its radius.
+  Eigen::Vector3d sphere_position(size_t k) const { return pos_[sphere_at_[k]]; }
+  double sphere_radius(size_t k) const { return radius_[sphere_at_[k]]; }
+  int sphere_body(size_t k) const { return body_id_[sphere_body_[sphere_at_[k]]]; }
   // Position and orientation of a body's own frame (as given in its spec).
   Eigen::Vector3d own_origin(int b) const;
   Eigen::Quaterniond own_orientation(int b) const;
@@ -122,7 +152,7 @@ class World {
   size_t contact_count() const { return contacts_this_step_; }
   // Removes a body (its spheres no longer interact); indices of other bodies are kept.
   void remove_body(int b);
-  bool body_active(int b) const { return active_[b]; }
+  bool body_active(int b) const { return active_[body_at_[b]]; }
   // Gravity may change during a run (a tilting test turns it instead of the plane).
   void set_gravity(const Eigen::Vector3d& g_m_s2) {
     settings_.gravity_m_s2 = g_m_s2;
@@ -136,8 +166,10 @@ class World {
   void load_state(const State& s);
 
  private:
+  template <class, class>
+  friend class BodyView;
   struct Pair {
-    int i, j;  // spheres, i < j, different bodies: the key and direction of the history
+    int i, j;  // spheres of different bodies, i's index below j's: the direction of the history
     int a, b;  // the slots of i and j
     bool touching = false;
   };
@@ -197,7 +229,17 @@ class World {
 
   ContactLaw law_;
   WorldSettings settings_;
+  // The bodies and their spheres are kept in the order of space (cell by cell) while the slots
+  // are (a large dense packing), so that the passes over the bodies walk the slots forward, and
+  // in index order otherwise. Every sum is in an order fixed by the indices and the positions
+  // at the last rebuild, so where a body is kept changes no result.
   std::vector<Body> bodies_;
+  std::vector<int> body_id_, body_at_;      // kept -> index (add_body's); index -> kept
+  std::vector<int> sphere_id_, sphere_at_;  // the same for the spheres
+  // Keeps the bodies in the order new_to_old (of kept positions), their spheres with them;
+  // returns each sphere's new kept position by its old one (empty: the order was kept).
+  std::vector<int> reorder_bodies(const std::vector<int>& new_to_old);
+  std::vector<int> index_order() const;  // new_to_old for index order
   std::vector<char> active_;
   std::vector<char> lone_;  // a lone sphere at its centre of mass, moving under forces
   void classify_bodies();   // sets lone_ (the bodies' masses and spheres are set once)

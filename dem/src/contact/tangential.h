@@ -19,11 +19,20 @@ inline Eigen::Vector3d shear_spring(const ContactInput& in, double ks, double be
   Eigen::Map<Eigen::Vector3d> xi(h);
   // Turn the stored displacement into the current tangent plane, keeping its length (the
   // contact plane rotates with the bodies; LIGGGHTS and LAMMPS do the same).
-  // (Squared lengths and one square root each: this runs once per contact per step.)
+  // The plane turns by about 1e-4 rad a step, so the part taken out, p = xi . n, is tiny:
+  // |xi - p n|^2 = |xi|^2 (1 - t) with t = p^2 / |xi|^2, and the factor that restores the length,
+  // (1 - t)^(-1/2) = 1 + t/2 + 3 t^2 / 8 + O(t^3), is exact to rounding for t < 1e-6 (the next
+  // term is below 1e-18). That keeps a square root off the contact's critical path.
   const double len_sq = xi.squaredNorm();
-  xi -= xi.dot(in.normal) * in.normal;
-  const double len2_sq = xi.squaredNorm();
-  if (len2_sq > 0) xi *= std::sqrt(len_sq / len2_sq);
+  const double p = xi.dot(in.normal);
+  xi -= p * in.normal;
+  if (p * p < 1e-6 * len_sq) {
+    const double t = p * p / len_sq;
+    xi *= 1 + t * (0.5 + 0.375 * t);
+  } else {
+    const double len2_sq = xi.squaredNorm();
+    if (len2_sq > 0) xi *= std::sqrt(len_sq / len2_sq);
+  }
   const Eigen::Vector3d vt = in.v_rel - in.v_rel.dot(in.normal) * in.normal;
   xi += vt * in.dt_s;
   const double ct = beta_s > 0 ? 2.0 * beta_s * std::sqrt(in.mass_eff_kg * ks) : 0.0;
