@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   plane({0, 0.3, 0}, {0, -1, 0});
   w.start();
   const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < steps; ++k) w.step();
+  w.advance(steps);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // A digest of the final state's bits (FNV-1a over every body's position, velocity, angular
   // momentum and orientation): two builds that agree here ran the same arithmetic.

@@ -10,7 +10,7 @@
 namespace dem {
 namespace {
 
-constexpr char kMagic[8] = {'R', 'C', 'K', 'P', 'T', '0', '0', '2'};
+constexpr char kMagic[8] = {'R', 'C', 'K', 'P', 'T', '0', '0', '3'};
 constexpr char kEnd[8] = {'R', 'C', 'K', 'P', 'T', 'E', 'N', 'D'};
 
 struct Writer {
@@ -82,11 +82,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     w.vec(b.L);
     w.vec(b.force);
     w.vec(b.torque);
-    w.quat(b.q_own);
-    w.vec(b.own_origin_principal);
     w.put(static_cast<int64_t>(b.first_sphere));
     w.put(static_cast<int64_t>(b.sphere_count));
-    w.put(b.bounding_radius_m);
     w.put(static_cast<uint8_t>(b.fixed));
     w.vec(b.fixed_omega);
     w.put(static_cast<uint8_t>(s.active[i]));
@@ -144,11 +141,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     x.L = r.vec();
     x.force = r.vec();
     x.torque = r.vec();
-    x.q_own = r.quat();
-    x.own_origin_principal = r.vec();
     x.first_sphere = static_cast<int>(r.get<int64_t>());
     x.sphere_count = static_cast<int>(r.get<int64_t>());
-    x.bounding_radius_m = r.get<double>();
     x.fixed = r.get<uint8_t>() != 0;
     x.fixed_omega = r.vec();
     s.active[i] = static_cast<char>(r.get<uint8_t>());

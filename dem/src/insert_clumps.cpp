@@ -59,10 +59,11 @@ std::vector<int> insert_clumps(World& world, const clumplib::Library& lib, const
     for (size_t b = 0; b < world.bodies().size(); ++b) {
       const Body& B = world.bodies()[b];
       if (!world.body_active(static_cast<int>(b))) continue;
-      const Eigen::Vector3d lo = s.region_min_m.array() - B.bounding_radius_m,
-                            hi = s.region_max_m.array() + B.bounding_radius_m;
+      const double reach = world.bounding_radius_m(static_cast<int>(b));
+      const Eigen::Vector3d lo = s.region_min_m.array() - reach,
+                            hi = s.region_max_m.array() + reach;
       if ((B.x.array() > lo.array()).all() && (B.x.array() < hi.array()).all())
-        placed.push_back({B.x, B.bounding_radius_m});
+        placed.push_back({B.x, reach});
     }
   std::vector<int> bodies;
   size_t next_template = 0;

@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -151,7 +152,13 @@ RunSummary run_scenario(Scenario& sc, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     while (w.steps() < total) {
-      w.step();
+      // Straight on to the next step that writes something (the steps between are one advance,
+      // which closes each step in the pass that starts the next).
+      const int64_t s0 = w.steps();
+      auto next = [&](int64_t every) { return every > 0 ? (s0 / every + 1) * every : total; };
+      w.advance(std::min({total, next(out_every), next(vtk_every), next(ckpt_every),
+                          o.progress ? next(1000) : total}) -
+                s0);
       const int64_t s = w.steps();
       if (s % out_every == 0 || s == total) append_rows(f, w);
       if (vtk_every && s % vtk_every == 0) {

@@ -125,6 +125,7 @@ int World::add_body(const BodySpec& s) {
   if (!(s.mass.mass_kg > 0) || !std::isfinite(s.mass.mass_kg))
     throw DemError("a body's mass must be positive", "check its density and spheres");
   Body b;
+  BodyFrame f;
   b.mass_kg = s.mass.mass_kg;
   // Principal frame of the mass model's inertia about its centre of mass.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(
@@ -134,8 +135,8 @@ int World::add_body(const BodySpec& s) {
   b.principal_moments_kgm2 = es.eigenvalues().cwiseMax(1e-30);
   const Eigen::Quaterniond qA(A);  // principal -> own
   b.q = (s.orientation * qA).normalized();
-  b.q_own = qA.conjugate();  // own -> principal
-  b.own_origin_principal = -(A.transpose() * s.mass.centre_of_mass_m);
+  f.q_own = qA.conjugate();  // own -> principal
+  f.own_origin_principal = -(A.transpose() * s.mass.centre_of_mass_m);
   b.x = s.position_m + s.orientation * s.mass.centre_of_mass_m;
   b.v = s.velocity_m_s;
   b.fixed = s.fixed;
@@ -155,9 +156,10 @@ int World::add_body(const BodySpec& s) {
     sphere_body_.push_back(index);
     sphere_at_.push_back(static_cast<int>(sphere_id_.size()));
     sphere_id_.push_back(static_cast<int>(sphere_id_.size()));
-    b.bounding_radius_m = std::max(b.bounding_radius_m, loc.norm() + sp.radius_m);
+    f.bounding_radius_m = std::max(f.bounding_radius_m, loc.norm() + sp.radius_m);
   }
   bodies_.push_back(b);
+  frames_.push_back(f);
   active_.push_back(1);
   body_id_.push_back(id);
   body_at_.push_back(index);
@@ -175,6 +177,7 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
   if (same) return {};
   const size_t nb = bodies_.size(), ns = local_.size();
   std::vector<Body> bodies(nb);
+  std::vector<BodyFrame> frames(nb);
   std::vector<char> active(nb), lone(lone_.size() == nb ? nb : 0);
   std::vector<int> body_id(nb), sphere_id(ns), sphere_body(ns), old_to_new(ns);
   std::vector<Eigen::Vector3d> local(ns), pos(ns), at_build(pos_at_build_.size() == ns ? ns : 0);
@@ -183,6 +186,7 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
   for (size_t p = 0; p < nb; ++p) {
     const int o = new_to_old[p];
     bodies[p] = bodies_[o];
+    frames[p] = frames_[o];
     active[p] = active_[o];
     if (!lone.empty()) lone[p] = lone_[o];
     body_id[p] = body_id_[o];
@@ -195,7 +199,7 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
       sphere_id[k] = sphere_id_[j], sphere_body[k] = static_cast<int>(p);
     }
   }
-  bodies_.swap(bodies), active_.swap(active), body_id_.swap(body_id);
+  bodies_.swap(bodies), frames_.swap(frames), active_.swap(active), body_id_.swap(body_id);
   if (!lone.empty()) lone_.swap(lone);
   local_.swap(local), pos_.swap(pos), radius_.swap(radius), sphere_id_.swap(sphere_id);
   sphere_body_.swap(sphere_body);
@@ -227,11 +231,10 @@ void World::remove_body(int b) {
 
 Eigen::Vector3d World::own_origin(int b) const {
   const Body& B = bodies_[body_at_[b]];
-  return B.x + B.q * B.own_origin_principal;
+  return B.x + B.q * frames_[body_at_[b]].own_origin_principal;
 }
 Eigen::Quaterniond World::own_orientation(int b) const {
-  const Body& B = bodies_[body_at_[b]];
-  return (B.q * B.q_own).normalized();
+  return (bodies_[body_at_[b]].q * frames_[body_at_[b]].q_own).normalized();
 }
 
 double World::critical_time_step_s() const {
@@ -249,8 +252,9 @@ double World::critical_time_step_s() const {
     if (b.fixed || !active_[i]) continue;
     // Rotation makes a clump lighter at its rim: m_eff = min(m, I_min / r_bound^2).
     const double m_eff =
-        std::min(b.mass_kg, b.principal_moments_kgm2.minCoeff() /
-                                std::max(b.bounding_radius_m * b.bounding_radius_m, 1e-30));
+        std::min(b.mass_kg,
+                 b.principal_moments_kgm2.minCoeff() /
+                     std::max(frames_[i].bounding_radius_m * frames_[i].bounding_radius_m, 1e-30));
     dt = std::min(dt, std::sqrt(m_eff / k));
   }
   return dt;
@@ -441,7 +445,7 @@ void World::rebuild_neighbours() {
     const Body& b = bodies_[sphere_body_[k]];
     sphere_slot_[k] = a;
     if (spatial) slot_x_[a][3] = radius_[k];
-    slot_const_[a] = {radius_[k], b.fixed ? INFINITY : b.mass_kg, spatial ? a : sphere_body_[k]};
+    slot_const_[a] = {radius_[k], b.fixed ? 0.0 : 1.0 / b.mass_kg, spatial ? a : sphere_body_[k]};
   }
   for (Pair& p : pairs_) p.a = sphere_slot_[p.i], p.b = sphere_slot_[p.j];
   // In slot order, so the pass walks the slots forward.
@@ -538,7 +542,6 @@ void World::build_wall_list(size_t wi) {
 }
 
 void World::size_bodies_arrays() {
-  omega_.resize(bodies_.size());
   kin_.resize(spatial_slots_ ? slot_sphere_.size() : bodies_.size());
 }
 
@@ -549,20 +552,20 @@ void World::load_body(size_t i, const Eigen::Vector3d* omega) {
   Body& b = bodies_[i];
   b.force = b.mass_kg * settings_.gravity_m_s2;
   b.torque.setZero();
-  omega_[i] = omega ? *omega : b.omega();
+  const Eigen::Vector3d w = omega ? *omega : b.omega();
   if (!spatial_slots_) {
-    kin_[i] = {b.x, b.v, omega_[i]};
+    kin_[i] = {b.x, b.v, w};
     return;
   }
   for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
     const int a = sphere_slot_[k];
     if (a < 0) continue;
     slot_x_[a].head<3>() = pos_[k];
-    kin_[a] = {b.x, b.v, omega_[i]};
+    kin_[a] = {b.x, b.v, w};
   }
 }
 
-void World::compute_forces(double kick_s, bool bodies_loaded) {
+void World::compute_forces(double kick_s, bool bodies_loaded, bool defer_close) {
   contacts_this_step_ = 0;
   // A static wall moved by hand (a servo-controlled lid) does work F . d on the particles; the
   // energy budget counts it. A wall otherwise reshaped starts the budget again.
@@ -601,40 +604,48 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
   for (const auto& [wi, d] : hand_moves_) work_in_J_ -= 0.5 * walls_[wi].force_N.dot(d);
   hand_moves_.clear();
   // The pair forces into the bodies, and in the same pass the step's closing half kick (each
-  // body on its own: on threads for many).
-  auto close = [&](size_t i) {
-    Body& b = bodies_[i];
-    if (!spatial_slots_) {
-      b.force += slot_force_[i];
-      b.torque += slot_torque_[i];
-    } else {
-      // Spatial slots' sums (pairs, then walls), gathered in sphere order by the pass over the
-      // bodies (on threads when it is), not copied back to sphere order first.
-      for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
-        const int a = sphere_slot_[k];
-        if (a < 0) continue;
-        b.force += slot_force_[a];
-        b.torque += slot_torque_[a];
-      }
-    }
-    if (kick_s == 0 || !active_[i] || b.fixed) return true;
-    b.v += kick_s * b.force / b.mass_kg;
-    b.L += kick_s * b.torque;
-    return b.x.allFinite() && b.v.allFinite() && b.L.allFinite();
-  };
+  // body on its own: on threads for many); or, deferred, in the pass that starts the next step.
+  if (defer_close) {
+    close_pending_ = true;
+    return;
+  }
   bool finite = true;
   if (threaded_bodies()) {
     finite = tbb::parallel_reduce(
         tbb::blocked_range<size_t>(0, bodies_.size(), 512), true,
         [&](const tbb::blocked_range<size_t>& r, bool ok) {
-          for (size_t i = r.begin(); i < r.end(); ++i) ok = close(i) && ok;
+          for (size_t i = r.begin(); i < r.end(); ++i) ok = close_body(i, kick_s) && ok;
           return ok;
         },
         [](bool x, bool y) { return x && y; });
   } else {
-    for (size_t i = 0; i < bodies_.size(); ++i) finite = close(i) && finite;
+    for (size_t i = 0; i < bodies_.size(); ++i) finite = close_body(i, kick_s) && finite;
   }
-  if (finite) return;
+  if (!finite) throw_non_finite();
+}
+
+bool World::close_body(size_t i, double kick_s) {
+  Body& b = bodies_[i];
+  if (!spatial_slots_) {
+    b.force += slot_force_[i];
+    b.torque += slot_torque_[i];
+  } else {
+    // Spatial slots' sums (pairs, then walls), gathered in sphere order by the pass over the
+    // bodies (on threads when it is), not copied back to sphere order first.
+    for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
+      const int a = sphere_slot_[k];
+      if (a < 0) continue;
+      b.force += slot_force_[a];
+      b.torque += slot_torque_[a];
+    }
+  }
+  if (kick_s == 0 || !active_[i] || b.fixed) return true;
+  b.v += kick_s * b.force / b.mass_kg;
+  b.L += kick_s * b.torque;
+  return b.x.allFinite() && b.v.allFinite() && b.L.allFinite();
+}
+
+void World::throw_non_finite() const {
   for (size_t id = 0; id < bodies_.size(); ++id) {  // the first one, whatever the threads
     const size_t i = body_at_[id];
     const Body& b = bodies_[i];
@@ -645,6 +656,9 @@ void World::compute_forces(double kick_s, bool bodies_loaded) {
                      "the simulation blew up: reduce the time step or check the properties");
     }
   }
+  throw DemError(
+      "a body has a non-finite position or velocity at t = " + std::to_string(time_) + " s",
+      "the simulation blew up: reduce the time step or check the properties");
 }
 
 inline bool World::update_touching(size_t n, int H) {
@@ -700,10 +714,10 @@ void World::pair_contact(size_t n, PairForce& out) {
         "the time step is too large for the stiffness, the bodies were created overlapping, "
         "or a wall moves too fast");
   }
-  in.normal = d / dist;
+  in.normal = d * (1.0 / dist);
   in.radius_eff_m = Ac.r * Bc.r / sum;
-  const double ma = Ac.mass_kg, mb = Bc.mass_kg;
-  in.mass_eff_kg = std::isinf(ma) ? mb : std::isinf(mb) ? ma : ma * mb / (ma + mb);
+  in.mass_eff_kg =
+      1.0 / (Ac.inv_mass_per_kg + Bc.inv_mass_per_kg);  // a body with prescribed motion: 0
   // The contact point, midway through the overlap, from each body's centre of mass.
   const Eigen::Vector3d rc = in.normal * (Ac.r - 0.5 * in.overlap_m);
   const Eigen::Vector3d arm_i = (xa - A.xb) + rc, arm_j = (xb - B.xb) + (rc - d);
@@ -964,7 +978,7 @@ void World::add_wall_contacts() {
         in.overlap_m = h.overlap;
         in.normal = h.normal;
         in.radius_eff_m = r;
-        in.mass_eff_kg = slot_const_[a].mass_kg;
+        in.mass_eff_kg = 1.0 / slot_const_[a].inv_mass_per_kg;
         in.v_rel = (B.v + B.w.cross(h.point - B.xb)) - wall_point_velocity(w, h.point);
         in.w_rel = B.w - w.motion.angular_velocity_rad_s;
         in.friction = w.friction;
@@ -1012,7 +1026,7 @@ namespace {
 // a = dt / (2 I), phi/2 = a |L| and sin(phi/2) u = a sinc(phi/2) L: from |L|^2 alone, no square
 // root. The product of two unit quaternions is a unit one to rounding (|q|^2 = 1 + e, e ~ 1e-16),
 // so one Newton step for 1/sqrt(|q|^2), (3 - |q|^2) / 2, renormalises it to O(e^2).
-void turn_isotropic(Body& b, double dt) {
+inline void turn_isotropic(Body& b, double dt) {
   const double a = 0.5 * dt / b.principal_moments_kgm2[0];
   double sinc, ch;
   sinc_cos(a * a * b.L.squaredNorm(), sinc, ch);
@@ -1094,32 +1108,57 @@ bool World::threaded_bodies() const {
   return bodies_.size() >= kParallelMinBodies && threads_allowed() > 1;
 }
 
-void World::step() {
+void World::step() { advance(1); }
+
+void World::advance(int64_t n) {
+  if (!started_) start();
+  for (int64_t k = 0; k < n; ++k) step_once(k + 1 < n);
+}
+
+void World::step_once(bool more_follow) {
   if (!started_) start();
   const double h = 0.5 * dt_;
-  // The largest squared sphere travel since the neighbour list was built (a maximum: the same
-  // in any order, so the bodies may move on threads).
-  double worst = 0;
+  // One pass over the bodies: the last step's closing half kick when it was deferred, then this
+  // step's half kick and drift (each body on its own, so in any order, and on threads for many).
+  // The largest squared sphere travel since the neighbour list was built is a maximum: the same
+  // in any order.
+  struct Pass {
+    double worst = 0;
+    bool finite = true;
+  };
+  const bool closing = close_pending_;
+  auto pass = [&](size_t i0, size_t i1, Pass p) {
+    for (size_t i = i0; i < i1; ++i) {
+      if (closing) p.finite = close_body(i, h) && p.finite;
+      p.worst = std::max(p.worst, drift_body(i));
+    }
+    return p;
+  };
   size_bodies_arrays();
+  Pass done;
   if (threaded_bodies()) {
-    worst = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, bodies_.size(), 512), 0.0,
-        [&](const tbb::blocked_range<size_t>& r, double w) {
-          for (size_t i = r.begin(); i < r.end(); ++i) w = std::max(w, drift_body(i));
-          return w;
-        },
-        [](double x, double y) { return std::max(x, y); });
+    done = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, bodies_.size(), 512), Pass{},
+        [&](const tbb::blocked_range<size_t>& r, Pass p) { return pass(r.begin(), r.end(), p); },
+        [](Pass x, Pass y) {
+          return Pass{std::max(x.worst, y.worst), x.finite && y.finite};
+        });
   } else {
-    for (size_t i = 0; i < bodies_.size(); ++i) worst = std::max(worst, drift_body(i));
+    done = pass(0, bodies_.size(), Pass{});
   }
+  close_pending_ = false;
+  if (!done.finite) throw_non_finite();  // (at the time of the step whose forces it was)
   time_ += dt_;
   ++steps_;
   bool loaded = true;
-  if (std::sqrt(worst) + wall_travel_m() > 0.5 * skin_) {
+  if (std::sqrt(done.worst) + wall_travel_m() > 0.5 * skin_) {
     rebuild_neighbours();  // new slots: the bodies are loaded again
     loaded = false;
   }
-  compute_forces(h, loaded);
+  // The close waits for the next step's pass unless this step's closed state is read: by the
+  // caller, the energy check, or the work of bodies with prescribed motion.
+  compute_forces(h, loaded, more_follow && !has_fixed_ && !energy_step());
+  if (close_pending_) return;
   // Work done on the others by bodies moving with a prescribed velocity.
   for (size_t i = 0; i < bodies_.size() && has_fixed_; ++i) {
     const Body& b = bodies_[i];
@@ -1165,13 +1204,13 @@ void World::check_energy() {
     double lift = 0;
     for (size_t i = 0; i < bodies_.size(); ++i)
       if (active_[i] && !bodies_[i].fixed)
-        lift += bodies_[i].mass_kg * settings_.gravity_m_s2.norm() * bodies_[i].bounding_radius_m;
+        lift += bodies_[i].mass_kg * settings_.gravity_m_s2.norm() * frames_[i].bounding_radius_m;
     // And, with no gravity and nothing moving, a level far below any real motion (the energy
     // of moving a body by a millionth of its size per step) but above rounding.
     double still = 0;
     for (size_t i = 0; i < bodies_.size(); ++i)
       if (active_[i] && !bodies_[i].fixed)
-        still += bodies_[i].mass_kg * std::pow(1e-6 * bodies_[i].bounding_radius_m / dt_, 2);
+        still += bodies_[i].mass_kg * std::pow(1e-6 * frames_[i].bounding_radius_m / dt_, 2);
     energy_floor_J_ = 1e-3 * (lift + ke) + still + 1e-300;
     energy_start_J_ = ke + pe;
     work_in_J_ = 0;
@@ -1192,7 +1231,8 @@ void World::check_energy() {
 
 void World::run_until(double t_s) {
   if (!started_) start();
-  while (time_ + 0.5 * dt_ < t_s) step();
+  // (Whether another step follows is decided with the very sums the loop's test will make.)
+  while (time_ + 0.5 * dt_ < t_s) step_once((time_ + dt_) + 0.5 * dt_ < t_s);
 }
 
 double World::kinetic_energy_J() const {

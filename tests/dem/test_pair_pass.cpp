@@ -127,3 +127,23 @@ TEST(PairPass, KeepingTheBodiesInSpaceOrderChangesNoResultBitForBit) {
   EXPECT_EQ(a.pair_history, b.pair_history);
   EXPECT_EQ(a.wall_history, b.wall_history);
 }
+
+TEST(PairPass, ClosingEachStepInTheNextStepsPassChangesNoBit) {
+  // advance(n) makes each step's closing half kick in the pass that starts the next; n calls of
+  // step() close each at once. Same sums per body, so the same bits, on one thread and on two.
+  for (int threads : {1, 2}) {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+    dem::WorldSettings s = testdem::settings(2e-5);
+    s.spatial_min_spheres = 0;
+    s.parallel_min_pairs = 0;
+    dem::World stepped(dem::ContactLaw::from_params(law()), s),
+        advanced(dem::ContactLaw::from_params(law()), s);
+    build(stepped, true);
+    build(advanced, true);
+    for (int k = 0; k < 7500; ++k) stepped.step();
+    advanced.advance(7500);
+    EXPECT_EQ(stepped.steps(), advanced.steps());
+    EXPECT_GT(advanced.contact_count(), advanced.bodies().size());
+    expect_identical(stepped, advanced);
+  }
+}

@@ -37,15 +37,21 @@ struct Body {
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   int first_sphere = 0, sphere_count = 0;
   bool fixed = false;  // moves with its given velocities, no forces act
-  // Own frame of the spec relative to the principal frame, to report the user's orientation and
-  // frame origin: own = principal * q_own, origin offset in principal coordinates.
-  Eigen::Quaterniond q_own = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d own_origin_principal = Eigen::Vector3d::Zero();
-  double bounding_radius_m = 0;  // from the centre of mass to the farthest sphere surface
   Eigen::Vector3d fixed_omega = Eigen::Vector3d::Zero();
+  // (What does not change, the body's own frame and its reach, is the world's BodyFrame: the
+  // passes over the bodies stream every byte of this, a seventh more time per 32 bytes.)
 
   Eigen::Vector3d omega() const;  // world angular velocity from L
   double kinetic_energy_J() const;
+};
+
+// What a body keeps from its spec: its own frame relative to the principal frame, to report the
+// user's orientation and frame origin (own = principal * q_own, origin offset in principal
+// coordinates), and its reach from the centre of mass to its farthest sphere surface.
+struct BodyFrame {
+  Eigen::Quaterniond q_own = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d own_origin_principal = Eigen::Vector3d::Zero();
+  double bounding_radius_m = 0;
 };
 
 struct WallMotion {
@@ -130,6 +136,9 @@ class World {
   void prepare();
   void start();
   void step();
+  // n steps. The closing half kick of each is made in the pass over the bodies that starts the
+  // next (one pass a step, not two); the result is that of n calls of step(), bit for bit.
+  void advance(int64_t n);
   void run_until(double t_s);
 
   double time_s() const { return time_; }
@@ -148,6 +157,8 @@ class World {
   // Position and orientation of a body's own frame (as given in its spec).
   Eigen::Vector3d own_origin(int b) const;
   Eigen::Quaterniond own_orientation(int b) const;
+  // From the centre of mass to the farthest sphere surface.
+  double bounding_radius_m(int b) const { return frames_[body_at_[b]].bounding_radius_m; }
   double kinetic_energy_J() const;
   size_t contact_count() const { return contacts_this_step_; }
   // Removes a body (its spheres no longer interact); indices of other bodies are kept.
@@ -181,10 +192,10 @@ class World {
   struct SlotKin {
     Eigen::Vector3d xb, v, w;  // the body's centre of mass, velocity and angular velocity
   };
-  // What does not change between rebuilds, per slot: radius, the body's mass (infinity for one
+  // What does not change between rebuilds, per slot: radius, the body's inverse mass (0 for one
   // moving with prescribed velocity), and where its kinematics are in kin_.
   struct SlotConst {
-    double r, mass_kg;
+    double r, inv_mass_per_kg;
     int kin;
   };
   // The threaded pass stores each contact's result; they are then summed per accumulator in pair
@@ -212,7 +223,13 @@ class World {
   void rebuild_neighbours();
   // The forces of this step; with kick_s > 0 also the half kick that closes the step.
   // bodies_loaded: load_body has run for every body since the last rebuild.
-  void compute_forces(double kick_s = 0, bool bodies_loaded = false);
+  // defer_close: the closing half kick is left to the next step's pass (close_pending_).
+  void compute_forces(double kick_s = 0, bool bodies_loaded = false, bool defer_close = false);
+  void step_once(bool more_follow);  // more_follow: the caller steps again before reading
+  // One body's pair and wall forces gathered and its closing half kick; false if not finite.
+  bool close_body(size_t i, double kick_s);
+  [[noreturn]] void throw_non_finite() const;  // names the first body that is not finite
+  bool close_pending_ = false;
   void size_bodies_arrays();
   // One body's drift (and rotation), its spheres placed and loaded; returns its spheres' largest
   // squared travel since the neighbour list was built.
@@ -234,6 +251,7 @@ class World {
   // in index order otherwise. Every sum is in an order fixed by the indices and the positions
   // at the last rebuild, so where a body is kept changes no result.
   std::vector<Body> bodies_;
+  std::vector<BodyFrame> frames_;           // kept with bodies_
   std::vector<int> body_id_, body_at_;      // kept -> index (add_body's); index -> kept
   std::vector<int> sphere_id_, sphere_at_;  // the same for the spheres
   // Keeps the bodies in the order new_to_old (of kept positions), their spheres with them;
@@ -273,7 +291,6 @@ class World {
   std::vector<Eigen::Vector3d> slot_force_, slot_torque_;
   double pair_elastic_J_ = 0;  // the pair contacts' springs, on energy-check steps
   std::vector<std::array<Eigen::Vector3d, 3>> moved_triangles_;  // a moving wall, this step
-  std::vector<Eigen::Vector3d> omega_;  // angular velocities of this step's force pass
   struct WallContact {
     std::vector<double> history;
     int64_t step = -1;  // the last step it touched (none yet)

@@ -90,7 +90,7 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
     const double t_end = w.time_s() + 0.4;
     double f_prev = NAN, dz_prev = 0, err_prev = 0;
     while (w.time_s() < t_end) {
-      for (int i = 0; i < 20; ++i) w.step();
+      w.advance(20);
       const double f = w.walls()[lid_id].force_N.z();
       if (std::isfinite(f_prev) && std::abs(dz_prev) > 1e-3 * rmean * 0.05) {
         const double k_obs = (f - f_prev) / dz_prev;  // a move down (dz > 0) raises the force

@@ -72,7 +72,7 @@ ExperimentResult roll_off(const clumplib::Library& lib, const Properties& props,
   for (int b : run.bodies) {
     x0.push_back(w.bodies()[b].x);
     q0.push_back(w.bodies()[b].q);
-    reach.push_back(w.bodies()[b].bounding_radius_m * 2.0 / 3.0);
+    reach.push_back(w.bounding_radius_m(b) * 2.0 / 3.0);
   }
   std::vector<double> onset(run.bodies.size(), kEnd_deg);
   std::vector<char> rolled(run.bodies.size(), 0);
@@ -83,7 +83,7 @@ ExperimentResult roll_off(const clumplib::Library& lib, const Properties& props,
     theta_deg = kStart_deg + kRate_deg_s * (w.time_s() - t0);
     const double th = theta_deg * M_PI / 180;
     w.set_gravity(g * Eigen::Vector3d(std::sin(th), 0, -std::cos(th)));
-    for (int i = 0; i < 20; ++i) w.step();
+    w.advance(20);
     for (size_t k = 0; k < run.bodies.size(); ++k) {
       const int b = run.bodies[k];
       if (!w.body_active(b)) continue;

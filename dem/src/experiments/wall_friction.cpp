@@ -89,7 +89,7 @@ ExperimentResult wall_friction(const clumplib::Library& lib, const Properties& p
         states->push_back({theta, w.save_state()});
         next_save += M_PI / 180;
       }
-      for (int i = 0; i < 10; ++i) w.step();
+      w.advance(10);
       if (w.bodies()[b].x.x() - x0 > 0.1 * rmean) return theta;
     }
   };
