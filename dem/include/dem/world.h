@@ -91,7 +91,8 @@ struct WorldSettings {
   // more than the pass. The result is the same either way, bit for bit.
   size_t parallel_min_pairs = 16384;
   // The pair pass reads the spheres in space's order (cell by cell) from this many spheres on,
-  // when they have at least two pairs each; the result is the same either way, bit for bit.
+  // when they have at least two pairs each. The pairs then come in another order, so the force
+  // sums do too: the result differs in the last bits (either is the same on any thread count).
   size_t spatial_min_spheres = 4096;
   // With the slots in space's order, keep the bodies so too (the passes over the bodies then
   // walk the slots forward); the result is the same either way, bit for bit.
