@@ -593,8 +593,12 @@ void World::compute_forces(double kick_s, bool bodies_loaded, bool defer_close) 
     size_bodies_arrays();
     for (size_t i = 0; i < bodies_.size(); ++i) load_body(i);
   }
-  slot_force_.assign(kin_.size(), Eigen::Vector3d::Zero());
-  slot_torque_.assign(kin_.size(), Eigen::Vector3d::Zero());
+  // The sums start at zero: the last close gathered every slot into its body and zeroed it then,
+  // while it was in cache (a rebuilt list of another size starts afresh).
+  if (slot_force_.size() != kin_.size() || slot_torque_.size() != kin_.size()) {
+    slot_force_.assign(kin_.size(), Eigen::Vector3d::Zero());
+    slot_torque_.assign(kin_.size(), Eigen::Vector3d::Zero());
+  }
   pair_elastic_J_ = 0;
   if (threads_allowed() > 1 && pairs_.size() >= settings_.parallel_min_pairs)
     pair_pass_threaded();
@@ -629,6 +633,8 @@ bool World::close_body(size_t i, double kick_s) {
   if (!spatial_slots_) {
     b.force += slot_force_[i];
     b.torque += slot_torque_[i];
+    slot_force_[i].setZero();
+    slot_torque_[i].setZero();
   } else {
     // Spatial slots' sums (pairs, then walls), gathered in sphere order by the pass over the
     // bodies (on threads when it is), not copied back to sphere order first.
@@ -637,6 +643,8 @@ bool World::close_body(size_t i, double kick_s) {
       if (a < 0) continue;
       b.force += slot_force_[a];
       b.torque += slot_torque_[a];
+      slot_force_[a].setZero();
+      slot_torque_[a].setZero();
     }
   }
   if (kick_s == 0 || !active_[i] || b.fixed) return true;
