@@ -434,7 +434,6 @@ void World::rebuild_neighbours() {
   if (!moved.empty()) {
     for (int c = 0; c < slots; ++c) order[c] = moved[order[c]];
     for (Pair& p : pairs_) p.i = moved[p.i], p.j = moved[p.j];
-    sphere_slot_.assign(n, -1);
   }
   slot_sphere_.assign(order.begin(), order.begin() + slots);
   if (!spatial) std::sort(slot_sphere_.begin(), slot_sphere_.end());
@@ -1123,8 +1122,7 @@ void World::advance(int64_t n) {
   for (int64_t k = 0; k < n; ++k) step_once(k + 1 < n);
 }
 
-void World::step_once(bool more_follow) {
-  if (!started_) start();
+void World::step_once(bool more_follow) {  // (its callers have started the world)
   const double h = 0.5 * dt_;
   // One pass over the bodies: the last step's closing half kick when it was deferred, then this
   // step's half kick and drift (each body on its own, so in any order, and on threads for many).
@@ -1269,9 +1267,8 @@ World::State World::save_state() const {
   s.time_s = time_;
   s.steps = steps_;
   s.time_at_build_s = time_at_build_;
-  for (const int k : sphere_at_)
-    if (static_cast<size_t>(k) < pos_at_build_.size())
-      s.positions_at_build_m.push_back(pos_at_build_[k]);
+  if (!pos_at_build_.empty())  // (empty before the first rebuild)
+    for (const int k : sphere_at_) s.positions_at_build_m.push_back(pos_at_build_[k]);
   return s;
 }
 

@@ -39,7 +39,7 @@ struct Body {
   bool fixed = false;  // moves with its given velocities, no forces act
   Eigen::Vector3d fixed_omega = Eigen::Vector3d::Zero();
   // (What does not change, the body's own frame and its reach, is the world's BodyFrame: the
-  // passes over the bodies stream every byte of this, a seventh more time per 32 bytes.)
+  // passes over the bodies stream every byte of this struct, and it is smaller without them.)
 
   Eigen::Vector3d omega() const;  // world angular velocity from L
   double kinetic_energy_J() const;
