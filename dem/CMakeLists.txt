@@ -19,6 +19,7 @@ add_library(dem STATIC
   src/experiments/wall_friction.cpp
   src/experiments/hopper.cpp
   src/experiments/roll_off.cpp
+  src/experiments/platen.cpp
   src/experiments/tunnel.cpp
   src/tunnel_visibility.cpp
   src/pile_angle.cpp

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -121,6 +122,17 @@ TEST(Surrogate, APhysicalPriorWeighsANoisySlopeAgainstItselfAsBayesRuleDoes) {
   // Friction shapes the packing: how the angle of repose moves with it is the runs' to say.
   EXPECT_FALSE(dem::slope_prior("repose.angle_deg", "friction", b0, sd));
   EXPECT_FALSE(dem::slope_prior("repose.angle_deg", "wall_friction", b0, sd));
+  // The roll-off rig lets only shape and rolling resistance act: every other slope is zero.
+  for (const char* p : {"friction", "wall_friction", "kn_N_m", "particle_density_kg_m3"}) {
+    ASSERT_TRUE(dem::slope_prior("roll-off.angle_deg", p, b0, sd)) << p;
+    EXPECT_EQ(b0, 0) << p;
+  }
+  EXPECT_FALSE(dem::slope_prior("roll-off.angle_deg", "rolling_friction", b0, sd));
+  // Between platens: the stiffness goes as kn, the curve's shape with no scale.
+  ASSERT_TRUE(dem::slope_prior("platen.stiffness_N_m", "kn_N_m", b0, sd));
+  EXPECT_EQ(b0, 1);
+  ASSERT_TRUE(dem::slope_prior("platen.stiffening", "youngs_modulus_Pa", b0, sd));
+  EXPECT_EQ(b0, 0);
 }
 
 // The main job hands the calibration's lab runs to the diagnosis through calibration.json.
@@ -221,7 +233,11 @@ std::string describe(const dem::Diagnosis& d) {
     s += "  " + f.measured.key() + ": measured " + std::to_string(f.measured.value) + " initial " +
          std::to_string(f.initial) + " baseline " + std::to_string(f.baseline) + " (z " +
          std::to_string(f.baseline_z) + ") extended " + std::to_string(f.extended) + " (z " +
-         std::to_string(f.extended_z) + ")\n";
+         std::to_string(f.extended_z) + "), errors " + std::to_string(f.baseline_error_pct) +
+         " -> " + std::to_string(f.extended_error_pct) + " %, noise " +
+         std::to_string(f.noise_pct) + " %\n";
+  s += "  held-out chi2 " + std::to_string(d.heldout_chi2_baseline) + " -> " +
+       std::to_string(d.heldout_chi2_extended) + " over " + std::to_string(d.heldout_count) + "\n";
   for (const auto& p : d.patterns) s += "  - " + p + "\n";
   return s;
 }
@@ -367,15 +383,16 @@ dem::Diagnosis diagnose_hidden(const std::string& change, uint64_t seed) {
   dem::DiagnoseOptions o;
   o.lab = lab(1);
   o.noise_seeds = 3;
-  return dem::diagnose(library(), d, o);
+  const dem::Diagnosis out = dem::diagnose(library(), d, o);
+  std::printf("hidden %s (seed %llu):\n%s\n", change.c_str(), (unsigned long long)seed,
+              describe(out).c_str());
+  return out;
 }
 
-// A diagnosis at 40 clumps takes about 20 lab runs, 5 to 10 minutes on two cores: too long for
-// the default suite (docs/calibration.md). These run when ROCKCLUMP_LONG_TESTS is set, and
-// bench/bench_diagnose.sh runs larger versions. At 40 clumps the Hertzian and the rolling
-// resistance truths are not found today: the lab's seed noise at that size hides the first and
-// lets wall friction stand in for the second (docs/calibration.md has the runs).
-bool long_tests() { return std::getenv("ROCKCLUMP_LONG_TESTS") != nullptr; }
+// A diagnosis at 40 clumps takes about 20 lab runs, 3 to 4 minutes on two cores alone
+// (docs/calibration.md has the runs); bench/bench_diagnose.sh runs larger versions. The
+// Hertzian truth is found by the platen test (the bed's compression curve scatters too much at
+// this size), the rolling resistance by the roll-off test.
 
 // The held-out gain on one response: the error falls by more than its noise band.
 void expect_heldout_gain(const dem::Diagnosis& d, const std::string& key) {
@@ -393,29 +410,34 @@ void expect_heldout_gain(const dem::Diagnosis& d, const std::string& key) {
 }  // namespace
 
 TEST(Diagnose, WithNoHiddenChangeNothingBeatsTheBaseline) {
-  if (!long_tests()) GTEST_SKIP() << "a diagnosis takes minutes: set ROCKCLUMP_LONG_TESTS=1";
   const auto d = diagnose_hidden("none", 11);
   EXPECT_EQ(d.cause, "none") << describe(d);
 }
 
 TEST(Diagnose, AClumpMassFromTheMeshIsFoundAsOverlapMass) {
-  if (!long_tests()) GTEST_SKIP() << "a diagnosis takes minutes: set ROCKCLUMP_LONG_TESTS=1";
   const auto d = diagnose_hidden("overlap_mass", 12);
   EXPECT_EQ(d.cause, "overlap_mass") << describe(d);
   expect_heldout_gain(d, "material.particle_density_kg_m3");
 }
 
-TEST(Diagnose, HertzianContactsAreFoundByTheCompressionCurvesShape) {
-  if (!long_tests()) GTEST_SKIP() << "a diagnosis takes minutes: set ROCKCLUMP_LONG_TESTS=1";
+TEST(Diagnose, HertzianContactsAreFoundByTheLoadCurveOfSingleClumpsBetweenPlatens) {
   const auto d = diagnose_hidden("hertz_mindlin", 13);
   EXPECT_EQ(d.cause, "hertz_mindlin") << describe(d);
-  expect_heldout_gain(d, "compression.stiffening");
+  expect_heldout_gain(d, "platen.stiffening");
 }
 
 TEST(Diagnose, RollingResistanceIsFoundByTheRollOffTest) {
-  if (!long_tests()) GTEST_SKIP() << "a diagnosis takes minutes: set ROCKCLUMP_LONG_TESTS=1";
   const auto d = diagnose_hidden("rolling_resistance", 14);
   EXPECT_EQ(d.cause, "rolling_resistance") << describe(d);
+  // The roll-off angle calibrates mu_r, so it is not held out from the extension: what the
+  // baseline missed there falls by more than its noise, and the responses neither model was
+  // fitted to are predicted better.
+  for (const auto& f : d.findings)
+    if (f.measured.key() == "roll-off.angle_deg") {
+      EXPECT_FALSE(f.fitted_baseline);
+      EXPECT_GT(std::abs(f.baseline_error_pct) - std::abs(f.extended_error_pct), f.noise_pct);
+    }
+  EXPECT_LT(d.heldout_chi2_extended, d.heldout_chi2_baseline) << describe(d);
 }
 
 // What the study found (FACTS.md): with the measured particle density the uncorrected clumps

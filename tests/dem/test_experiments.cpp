@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -115,6 +117,47 @@ TEST(Experiments, TheSlidingTesterReturnsTheWallFrictionItWasGivenWithinFivePerc
         run("wall-friction", props({{"wall.friction", mu}}), 0).scalar("friction_coefficient");
     EXPECT_NEAR(got, mu, 0.05 * mu);
   }
+}
+
+// The roll-off rig is built so that only the clumps' shape and their rolling resistance set
+// the angle at which they start to move: the plate's rubber is the rig's (the wall friction
+// never acts), and the clumps rest apart (the particle friction never acts). The calibration's
+// surrogate takes its slopes in every other parameter as zero on this (dem::slope_prior).
+TEST(Experiments, SingleClumpsRollOffAtAnAngleSetByRollingResistanceNotByEitherFriction) {
+  const double base = run("roll-off", props(), 24).scalar("angle_deg");
+  EXPECT_EQ(run("roll-off", props({{"wall.friction", 0.3}}), 24).scalar("angle_deg"), base);
+  // The clumps settle and tip apart; one graze between two on the way changes the last digits.
+  EXPECT_NEAR(run("roll-off", props({{"contact.friction", 0.4}}), 24).scalar("angle_deg"), base,
+              0.01);
+  const double rolling =
+      run("roll-off", props({{"contact.rolling", {{"model", "epsd2"}, {"coefficient", 0.5}}}}), 24)
+          .scalar("angle_deg");
+  EXPECT_GT(rolling, base + 1) << base << " " << rolling;
+}
+
+// A clump between platens carries the load on a few contacts in series. Linear springs: its
+// stiffness does not change with the load, and doubling kn doubles it. Hertzian contacts
+// (F ~ delta^3/2): the secant stiffness between loads four times apart grows by 4^(1/3) = 1.59,
+// whatever the modulus.
+TEST(Experiments, SingleClumpsBetweenPlatensStiffenWithLoadByFourToTheThirdOnlyWhenHertzian) {
+  const auto linear = run("platen", props(), 0);
+  EXPECT_NEAR(linear.scalar("stiffening"), 1.0, 0.1);
+  EXPECT_GE(linear.scalar("clumps"), 10);
+  const auto stiff =
+      run("platen", props({{"contact.kn_N_m", 1.24e6}, {"contact.ks_N_m", 1.24e6}}), 0);
+  EXPECT_NEAR(stiff.scalar("stiffness_N_m") / linear.scalar("stiffness_N_m"), 2.0, 0.1);
+  const auto hertz = run("platen",
+                         props({{"contact",
+                                 {{"normal", "hertz_mindlin"},
+                                  {"youngs_modulus_Pa", 5e9},
+                                  {"poisson_ratio", 0.25},
+                                  {"friction", 0.9},
+                                  {"damping_ratio", 0.23}}}}),
+                         0);
+  EXPECT_NEAR(hertz.scalar("stiffening"), std::cbrt(4.0), 0.1);
+  std::printf("platen stiffening: linear %.4f, Hertzian %.4f; stiffness ratio at 2 kn %.4f\n",
+              linear.scalar("stiffening"), hertz.scalar("stiffening"),
+              stiff.scalar("stiffness_N_m") / linear.scalar("stiffness_N_m"));
 }
 
 TEST(Experiments, SeveralSeedsGiveAMeanAndASpread) {

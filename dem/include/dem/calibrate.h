@@ -52,8 +52,10 @@ double residual_sigma(const Response& r, const SeedNoise& noise, double share);
 // contact stiffness, since every force scales with the weight and the stiffness drops out;
 // the bulk density is then proportional to the particle density, the bulk stiffness nearly
 // proportional to kn (less the rearrangements, which do not scale: 0.68 measured) and to
-// E^(2/3) for Hertzian contacts (K ~ E^2/3 F^1/3). Friction shapes the packing itself, and how
-// much is what the runs measure: it has no prior. Slopes are d(transformed response)/
+// E^(2/3) for Hertzian contacts (K ~ E^2/3 F^1/3); a clump between platens likewise (kn^1,
+// E^(2/3)). Friction shapes the packing itself, and how much is what the runs measure: it has
+// no prior, but for the roll-off test, which is built so that only shape and rolling resistance
+// act (its slope in every other parameter is zero). Slopes are d(transformed response)/
 // d(coordinate), as in Surrogate::slope. Output: true with the prior's mean and standard
 // deviation, false when physics says nothing.
 bool slope_prior(const std::string& key, const std::string& param, double& mean, double& sd);

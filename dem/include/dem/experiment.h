@@ -45,10 +45,10 @@ struct ExperimentResult {
   double scalar(const std::string& name) const;  // throws DemError when absent
 };
 
-// Inputs: experiment name (fill, repose, compression, wall-friction, hopper, roll-off, tunnel),
-// library, properties, options. Output: the measured result. Throws DemError for an unknown name, a
-// library without clumps of properties.spheres_per_clump spheres or without templates, or a run
-// that blows up.
+// Inputs: experiment name (fill, repose, compression, wall-friction, hopper, roll-off, platen,
+// tunnel), library, properties, options. Output: the measured result. Throws DemError for an
+// unknown name, a library without clumps of properties.spheres_per_clump spheres or without
+// templates, or a run that blows up.
 ExperimentResult run_experiment(const std::string& name, const clumplib::Library& lib,
                                 const Properties& props, const ExperimentOptions& options);
 

@@ -333,10 +333,10 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
           ": the calibrated particle density is far from the measured one, as when clump "
           "mass counts sphere overlaps twice";
 
-    else if (k == "compression.stiffening")
-      what +=
-          ": the compression curve's shape is left in the residuals (curvature a linear "
-          "contact cannot make)";
+    else if (k == "compression.stiffening" || k == "platen.stiffening")
+      what += std::string(": the ") +
+              (k == "platen.stiffening" ? "single clumps' load curve" : "compression curve") +
+              "'s shape is left in the residuals (curvature a linear contact cannot make)";
     else if (k.rfind("hopper.", 0) == 0)
       what += ": the discharge rate is wrong at this opening";
     else if (k == "roll-off.angle_deg")
@@ -373,10 +373,17 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
         "rolling resistance and particle friction both raise the angle of repose: with these "
         "tests they cannot be told apart. Add the roll-off test (single clumps on a tilted "
         "plate: particle friction plays no part), which rockclump measure runs");
-  if (considered("hertz_mindlin") && !d.find("compression.stiffening"))
+  if (considered("hertz_mindlin") && !d.find("platen.stiffening"))
     out.notes.push_back(
-        "without the shape of the compression curve (compression.stiffening) a Hertzian contact "
-        "cannot be told from a linear one: any stiffness fits the mean slope");
+        d.find("compression.stiffening")
+            ? "a Hertzian contact shows in the shape of a load curve: the bed's "
+              "(compression.stiffening) scatters by several times its value at reduced size; the "
+              "platen test (single clumps pressed between platens: platen.stiffening), which "
+              "rockclump measure runs, shows it clump by clump"
+            : "without the shape of a load curve (platen.stiffening, compression.stiffening) a "
+              "Hertzian contact cannot be told from a linear one: any stiffness fits the mean "
+              "slope. Add the platen test (single clumps pressed between platens), which "
+              "rockclump measure runs");
   if (!d.find(kDensity))
     out.notes.push_back("without the measured particle density the overlap mass cannot be found");
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -31,6 +31,8 @@ std::vector<std::string> measurable_responses() {
           "wall-friction.friction_coefficient",
           "roll-off.angle_deg",
           "roll-off.rolled_fraction",
+          "platen.stiffening",
+          "platen.stiffness_N_m",
           "hopper.discharge_rate_0.15_m_kg_s",
           "hopper.discharge_rate_0.25_m_kg_s",
           "hopper.discharge_rate_0.40_m_kg_s"};

@@ -18,16 +18,31 @@ bool slope_prior(const std::string& key, const std::string& param, double& mean,
     mean = m, sd = s;
     return true;
   };
+  const std::string test = key.substr(0, key.find('.'));
+  // The roll-off rig is built so that only the clumps' shape and their rolling resistance
+  // matter: the plate's friction is the rig's own (rubber, 1.0), not the wall friction, no two
+  // clumps touch, so the particle friction never acts, and the stiff limit takes the density
+  // and the stiffness out. Its slope in every other parameter is zero by construction; what the
+  // runs show of one is their chaos (a clump tips a step earlier or later), which is noise.
+  if (test == "roll-off" && param != "rolling_friction")
+    return prior(0, key == "roll-off.angle_deg" ? 0.05 : 0.002);
   const bool density = param == "particle_density_kg_m3";
   if (!density && param != "kn_N_m" && param != "youngs_modulus_Pa") return false;
-  const std::string test = key.substr(0, key.find('.'));
   if (key == "compression.bulk_stiffness_full_size_N_m")
     return prior(param == "kn_N_m" ? 0.8 : param == "youngs_modulus_Pa" ? 2.0 / 3 : 0, 0.3);
   if (key == "compression.stiffening") return prior(0, 0.2);  // the curve's shape
+  // A clump's contacts in series: linear springs give a stiffness proportional to kn, Hertzian
+  // ones E^(2/3) F^(1/3) at loads in weights (so density^(1/3) for them, 0 for linear: no
+  // prior on the density, whose slope depends on the law); the shape depends on neither.
+  if (key == "platen.stiffening") return prior(0, 0.02);
+  if (key == "platen.stiffness_N_m") {
+    if (density) return false;
+    return prior(param == "kn_N_m" ? 1 : 2.0 / 3, 0.05);
+  }
   if (key == "fill.bulk_density_kg_m3" || test == "hopper") return prior(density ? 1 : 0, 0.03);
-  if (key == "fill.porosity" || key == "roll-off.rolled_fraction") return prior(0, 0.01);
+  if (key == "fill.porosity") return prior(0, 0.01);
   if (key == "wall-friction.friction_coefficient") return prior(0, 0.02);
-  if (key == "repose.angle_deg" || key == "roll-off.angle_deg") return prior(0, 1.0);
+  if (key == "repose.angle_deg") return prior(0, 1.0);
   return false;
 }
 

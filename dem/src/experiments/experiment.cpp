@@ -33,6 +33,7 @@ const std::vector<Entry>& registry() {
       {"wall-friction", lab::wall_friction, nullptr},
       {"hopper", lab::hopper, nullptr},
       {"roll-off", lab::roll_off, nullptr},
+      {"platen", lab::platen, nullptr},
       {"tunnel", lab::tunnel, lab::check_tunnel_settings}};
   return table;
 }

@@ -114,6 +114,8 @@ ExperimentResult hopper(const clumplib::Library&, const Properties&, const Exper
                         uint64_t seed);
 ExperimentResult roll_off(const clumplib::Library&, const Properties&, const ExperimentOptions&,
                           uint64_t seed);
+ExperimentResult platen(const clumplib::Library&, const Properties&, const ExperimentOptions&,
+                        uint64_t seed);
 ExperimentResult tunnel(const clumplib::Library&, const Properties&, const ExperimentOptions&,
                         uint64_t seed);
 // Checks the compression's settings (lever_ratio); throws DemError naming the setting.
