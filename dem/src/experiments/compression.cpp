@@ -38,13 +38,7 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
   const double s = scale_for(o.particles, full);
   const double R = kRadius_m * s, H = kHeight_m * s;
   const int at_rim = o.particles > 0 ? o.particles : full;
-  Wall floor;
-  floor.kind = Wall::Kind::plane;
-  floor.name = "floor";
-  floor.point_m = Eigen::Vector3d::Zero();
-  floor.normal = Eigen::Vector3d::UnitZ();
-  floor.friction = props.wall_friction;
-  w.add_wall(floor);
+  add_plane(w, "floor", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), props.wall_friction);
   Wall cyl;
   cyl.kind = Wall::Kind::cylinder;
   cyl.name = "cylinder";
@@ -68,13 +62,8 @@ ExperimentResult compression(const clumplib::Library& lib, const Properties& pro
       top = std::max(top, w.sphere_position(k).z() + w.sphere_radius(k));
       rmean += w.sphere_radius(k) / w.sphere_count();
     }
-  Wall lid;
-  lid.kind = Wall::Kind::plane;
-  lid.name = "lid";
-  lid.point_m = Eigen::Vector3d(0, 0, top);
-  lid.normal = -Eigen::Vector3d::UnitZ();
-  lid.friction = props.wall_friction;
-  const int lid_id = w.add_wall(lid);
+  const int lid_id = add_plane(w, "lid", Eigen::Vector3d(0, 0, top), -Eigen::Vector3d::UnitZ(),
+                               props.wall_friction);
 
   // The servo: move the lid by a fraction of the force error over the stiffness the lid feels,
   // estimated from its own last moves (secant, smoothed, kept between one contact's kn and that

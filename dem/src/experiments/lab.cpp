@@ -44,6 +44,17 @@ double scale_for(int particles, int full_count) {
   return std::cbrt(static_cast<double>(particles) / full_count);
 }
 
+int add_plane(World& w, const std::string& name, const Eigen::Vector3d& point_m,
+              const Eigen::Vector3d& normal, double friction) {
+  Wall p;
+  p.kind = Wall::Kind::plane;
+  p.name = name;
+  p.point_m = point_m;
+  p.normal = normal;
+  p.friction = friction;
+  return w.add_wall(p);
+}
+
 int add_rectangle(World& w, double x0, double x1, double y0, double y1, double z, double friction,
                   const std::string& name) {
   Wall r;

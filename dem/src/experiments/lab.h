@@ -37,6 +37,10 @@ double scale_for(int particles, int full_count);
 // floor, x0, x1, y0, y1), open at the top; the sides reach height_m.
 std::vector<int> add_box(World& w, double side_x_m, double side_y_m, double height_m,
                          double friction);
+// An infinite plane wall through point_m with the unit normal towards the particles' side;
+// returns its index.
+int add_plane(World& w, const std::string& name, const Eigen::Vector3d& point_m,
+              const Eigen::Vector3d& normal, double friction);
 // A square or rectangular polygon in the plane z = z_m.
 int add_rectangle(World& w, double x0, double x1, double y0, double y1, double z_m, double friction,
                   const std::string& name);

@@ -60,12 +60,8 @@ ExperimentResult platen(const clumplib::Library& lib, const Properties& props,
     for (const auto& s : tc.clump.spheres) rmean += s.radius_m / tc.clump.spheres.size();
     Run run(props);
     World& w = run.world;
-    Wall lower;
-    lower.kind = Wall::Kind::plane;
-    lower.name = "lower platen";
-    lower.normal = Eigen::Vector3d::UnitZ();
-    lower.friction = props.wall_friction;
-    w.add_wall(lower);
+    add_plane(w, "lower platen", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+              props.wall_friction);
     InsertSpec s;
     s.spheres_per_clump = props.spheres_per_clump;
     s.mass_model = props.mass_model;
@@ -79,13 +75,9 @@ ExperimentResult platen(const clumplib::Library& lib, const Properties& props,
     settle(run, 1.0, 0.001);
     const int b = run.bodies.at(0);
     const double weight_N = std::abs(w.gravity().z()) * w.bodies()[b].mass_kg;
-    Wall upper;
-    upper.kind = Wall::Kind::plane;
-    upper.name = "upper platen";
-    upper.normal = -Eigen::Vector3d::UnitZ();
-    upper.point_m = Eigen::Vector3d(0, 0, surface_height_m(w) + 0.02 * rmean);
-    upper.friction = props.wall_friction;
-    const int id = w.add_wall(upper);
+    const int id =
+        add_plane(w, "upper platen", Eigen::Vector3d(0, 0, surface_height_m(w) + 0.02 * rmean),
+                  -Eigen::Vector3d::UnitZ(), props.wall_friction);
     set_velocity(w, id, -kSpeed_m_s);
     auto height = [&] {
       return w.walls()[id].point_m.z() + w.walls()[id].motion.velocity_m_s.z() * w.time_s();

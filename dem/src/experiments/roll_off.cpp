@@ -48,12 +48,7 @@ ExperimentResult roll_off(const clumplib::Library& lib, const Properties& props,
   const int n = static_cast<int>(order.size());
   Run run(props);
   World& w = run.world;
-  Wall plate;
-  plate.kind = Wall::Kind::plane;
-  plate.name = "rubber plate";
-  plate.normal = Eigen::Vector3d::UnitZ();
-  plate.friction = kRubberFriction;
-  w.add_wall(plate);
+  add_plane(w, "rubber plate", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), kRubberFriction);
   InsertSpec s;
   s.spheres_per_clump = props.spheres_per_clump;
   s.mass_model = props.mass_model;

@@ -63,12 +63,8 @@ ExperimentResult wall_friction(const clumplib::Library& lib, const Properties& p
   body.position_m = Eigen::Vector3d(0, 0, 0.01 * rmean);
   Run run(props);
   World& w = run.world;
-  Wall plate;
-  plate.kind = Wall::Kind::plane;
-  plate.name = "steel plate";
-  plate.normal = Eigen::Vector3d::UnitZ();
-  plate.friction = props.wall_friction;
-  w.add_wall(plate);
+  add_plane(w, "steel plate", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+            props.wall_friction);
   const int b = w.add_body(body);
   const double g = 9.81;
   w.set_gravity(Eigen::Vector3d(0, 0, -g));
