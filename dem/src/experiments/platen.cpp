@@ -8,10 +8,11 @@
 // its value at 40 clumps (docs/calibration.md).
 //
 // Each clump (every template equally often, orientations drawn by the seed) is dropped onto the
-// lower platen and settles; the upper platen comes down at 2 mm/s (quasi-static: the clump's
-// contact period is under a millisecond, the loading takes tens) to 160 times the clump's weight,
-// goes back to 2 weights (seating it: what a clump does to find its footing happens once), and
-// comes down again. On the second loading the platen's travel is read where the force crosses
+// lower platen and settles; the upper platen comes down at 2 mm/s (quasi-static: a clump's
+// period on its contacts, 2 pi sqrt(m / k), is 0.6 to 4 ms for the test rocks at kn 0.3 to
+// 1 MN/m, a loading takes about a hundred) to 160 times the clump's weight, goes back to 2
+// weights (seating it: what a clump does to find its footing happens once), and comes down
+// again. On the second loading the platen's travel is read where the force crosses
 // 10, 40 and 160 weights. Reported: `stiffening`, the secant stiffness over the upper pair of
 // loads over that of the lower (geometric mean over the clumps), and `stiffness_N_m`, the
 // secant stiffness from 10 to 160 weights (geometric mean). Both platens have the wall friction.
