@@ -126,8 +126,7 @@ TEST(Experiments, TheSlidingTesterReturnsTheWallFrictionItWasGivenWithinFivePerc
 TEST(Experiments, SingleClumpsRollOffAtAnAngleSetByRollingResistanceNotByEitherFriction) {
   const double base = run("roll-off", props(), 24).scalar("angle_deg");
   EXPECT_EQ(run("roll-off", props({{"wall.friction", 0.3}}), 24).scalar("angle_deg"), base);
-  // The particle friction moves only the last digits (0.002 deg: some contact of a clump's
-  // with another on the way, which we have not traced).
+  // The particle friction moves only the last digits (0.002 deg; not traced).
   EXPECT_NEAR(run("roll-off", props({{"contact.friction", 0.4}}), 24).scalar("angle_deg"), base,
               0.01);
   const double rolling =
