@@ -39,9 +39,7 @@ Runner add_experiment(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("experiment", "Run one of the study's lab tests");
-  std::string names;
-  for (const auto& n : dem::experiment_names()) names += (names.empty() ? "" : ", ") + n;
-  c->add_option("name", a->name, names)->required();
+  c->add_option("name", a->name, experiment_names_text())->required();
   c->add_option("--library", a->library, "clump library (rockclump library build)")->required();
   c->add_option("--props", a->props, "properties file (docs/experiments.md)")->required();
   c->add_option("--particles", a->particles, "about this many clumps (default: full size)");

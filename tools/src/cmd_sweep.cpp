@@ -94,9 +94,7 @@ Runner add_sweep(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("sweep", "Run one experiment over a grid of properties");
-  c->add_option("experiment", a->experiment,
-                "fill, repose, compression, wall-friction, hopper, roll-off, platen, tunnel")
-      ->required();
+  c->add_option("experiment", a->experiment, experiment_names_text())->required();
   c->add_option("--set", a->settings, "the experiment's own setting KEY=VALUE (repeatable)");
   c->add_option("--library", a->library, "clump library")->required();
   c->add_option("--props", a->props, "properties file: the values not varied")->required();

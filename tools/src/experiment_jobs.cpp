@@ -13,6 +13,12 @@
 
 namespace rockclump_cli {
 
+std::string experiment_names_text() {
+  std::string names;
+  for (const auto& n : dem::experiment_names()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
 nlohmann::json result_json(const dem::ExperimentResult& r) {
   nlohmann::json j;
   j["experiment"] = r.experiment;

@@ -21,6 +21,9 @@ struct ExperimentJob {
   bool done = false;              // result already known (kept from an earlier run): not run
 };
 
+// The experiments' names, comma-separated, for a command's help (from dem's registry).
+std::string experiment_names_text();
+
 // One experiment's result as JSON: its scalars by name, clumps, simulated and wall seconds.
 nlohmann::json result_json(const dem::ExperimentResult& r);
 

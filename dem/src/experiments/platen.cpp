@@ -30,13 +30,18 @@ namespace {
 constexpr double kSpeed_m_s = 0.002;
 constexpr double kSeat = 2, kLoads[3] = {10, 40, 160};  // in clump weights
 
-// Moves a plane wall at velocity v from where it is now (a wall's motion counts from time 0).
+// A plane wall moving along z: its height now (a wall's motion counts from time 0).
+double height(const World& w, int id) {
+  const Wall& p = w.walls()[id];
+  return p.point_m.z() + p.motion.velocity_m_s.z() * w.time_s();
+}
+
+// Moves it at velocity v_z from where it is now.
 void set_velocity(World& w, int id, double v_z) {
+  const double z = height(w, id);
   Wall& p = w.walls()[id];
-  const double t = w.time_s();
-  const double z = p.point_m.z() + p.motion.velocity_m_s.z() * t;
   p.motion.velocity_m_s = Eigen::Vector3d(0, 0, v_z);
-  p.point_m.z() = z - v_z * t;
+  p.point_m.z() = z - v_z * w.time_s();
 }
 }  // namespace
 
@@ -80,19 +85,16 @@ ExperimentResult platen(const clumplib::Library& lib, const Properties& props,
         add_plane(w, "upper platen", Eigen::Vector3d(0, 0, surface_height_m(w) + 0.02 * rmean),
                   -Eigen::Vector3d::UnitZ(), props.wall_friction);
     set_velocity(w, id, -kSpeed_m_s);
-    auto height = [&] {
-      return w.walls()[id].point_m.z() + w.walls()[id].motion.velocity_m_s.z() * w.time_s();
-    };
     // Runs until the force passes `target` going the way the platen moves; returns the platen's
     // height there (interpolated between samples), or NaN if the clump got away (the platen
     // travelled a sphere radius without reaching the load, or went back as far).
     const double limit = rmean;
     auto until = [&](double target_N, bool loading) {
-      const double z_start = height();
+      const double z_start = height(w, id);
       double z_prev = z_start, f_prev = w.walls()[id].force_N.z();
-      while (std::abs(height() - z_start) < limit) {
+      while (std::abs(height(w, id) - z_start) < limit) {
         w.advance(5);
-        const double z = height(), f = w.walls()[id].force_N.z();
+        const double z = height(w, id), f = w.walls()[id].force_N.z();
         if (loading ? f >= target_N : f <= target_N)
           return f == f_prev ? z : z_prev + (z - z_prev) * (target_N - f_prev) / (f - f_prev);
         z_prev = z, f_prev = f;
