@@ -80,14 +80,17 @@ void sin_cos(double x, double& s, double& c) {
 
 // One rotation of the symplectic splitting for the free rigid body (Dullweber, Leimkuhler &
 // McLachlan 1997, J. Chem. Phys. 107, 5840): turn about principal axis k for time tau, by
-// phi = tau Lb_k / I_k (inv_I: the inverse principal moments).
-void rotate_about(Eigen::Quaterniond& q, Eigen::Vector3d& Lb, const Eigen::Vector3d& inv_I, int k,
-                  double tau) {
+// phi = tau Lb_k / I_k (inv_I: the inverse principal moments). The axis is a template
+// argument: five turns in a row are a chain each waiting on the last, and with the indices known
+// at compile time the quaternion and Lb stay in registers instead of going through memory.
+template <int k>
+inline void rotate_about(Eigen::Quaterniond& q, Eigen::Vector3d& Lb, const Eigen::Vector3d& inv_I,
+                         double tau) {
   const double phi = tau * Lb[k] * inv_I[k];
   double sh, ch;
   sin_cos(0.5 * phi, sh, ch);
   // q * (ch, sh e_k), written out: half the products of a general quaternion product.
-  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  constexpr int i = (k + 1) % 3, j = (k + 2) % 3;
   const double w = q.w(), qk = q.vec()[k], qi = q.vec()[i], qj = q.vec()[j];
   q.w() = ch * w - sh * qk;
   q.vec()[k] = ch * qk + sh * w;
@@ -1083,11 +1086,11 @@ double World::drift_body(size_t i) {
     } else {
       Eigen::Vector3d Lb = b.q.conjugate() * b.L;
       const Eigen::Vector3d inv_I = I.cwiseInverse();
-      rotate_about(b.q, Lb, inv_I, 0, h);
-      rotate_about(b.q, Lb, inv_I, 1, h);
-      rotate_about(b.q, Lb, inv_I, 2, dt_);
-      rotate_about(b.q, Lb, inv_I, 1, h);
-      rotate_about(b.q, Lb, inv_I, 0, h);
+      rotate_about<0>(b.q, Lb, inv_I, h);
+      rotate_about<1>(b.q, Lb, inv_I, h);
+      rotate_about<2>(b.q, Lb, inv_I, dt_);
+      rotate_about<1>(b.q, Lb, inv_I, h);
+      rotate_about<0>(b.q, Lb, inv_I, h);
       b.q.normalize();
       // One rotation matrix places the spheres and turns the body-frame angular velocity
       // (Lb is L in the new principal frame) into the world's.
