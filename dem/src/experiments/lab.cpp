@@ -239,17 +239,30 @@ Packing sample_packing(const Run& run, const Eigen::Vector3d& lo, const Eigen::V
     density[run.bodies[i]] = w.bodies()[run.bodies[i]].mass_kg / run.union_volume_m3[i];
   double rmax = 0;
   for (size_t k = 0; k < w.sphere_count(); ++k) rmax = std::max(rmax, w.sphere_radius(k));
-  const double cell = std::max(2 * rmax, 1e-9);
-  auto key = [&](const Eigen::Vector3d& p) {
-    const int64_t x = static_cast<int64_t>(std::floor(p.x() / cell)) + (1 << 20),
-                  y = static_cast<int64_t>(std::floor(p.y() / cell)) + (1 << 20),
-                  z = static_cast<int64_t>(std::floor(p.z() / cell)) + (1 << 20);
-    return (x << 42) | (y << 21) | z;
+  // Cells of at least a sphere's diameter, and no more than 64 across the region's longest
+  // side (tiny spheres in a large region: larger cells, the same answer).
+  const double cell = std::max({2 * rmax, (hi - lo).maxCoeff() / 64, 1e-9});
+  // A sphere holding a point has its centre within rmax of it, so in one of the (at most) two
+  // cells per axis that [p - rmax, p + rmax] spans: a dense block of cells over the region grown
+  // by rmax is all the lookup needs, each cell's spheres in index order.
+  auto cell_of = [&](double x) { return static_cast<int64_t>(std::floor(x / cell)); };
+  const Eigen::Vector3d grown = Eigen::Vector3d::Constant(rmax);
+  const Eigen::Vector3d glo = lo - grown, ghi = hi + grown;
+  const int64_t x0 = cell_of(glo.x()), y0 = cell_of(glo.y()), z0 = cell_of(glo.z());
+  const int64_t nx = cell_of(ghi.x()) - x0 + 1, ny = cell_of(ghi.y()) - y0 + 1,
+                nz = cell_of(ghi.z()) - z0 + 1;
+  if (!(nx > 0 && ny > 0 && nz > 0)) return {};  // (an empty region holds nothing)
+  std::vector<std::vector<int>> grid(static_cast<size_t>(nx * ny * nz));
+  auto index = [&](int64_t x, int64_t y, int64_t z) {
+    return static_cast<size_t>(((x - x0) * ny + (y - y0)) * nz + (z - z0));
   };
-  std::unordered_map<int64_t, std::vector<int>> grid;
-  for (size_t k = 0; k < w.sphere_count(); ++k)
-    if (w.body_active(w.sphere_body(k)) && density.count(w.sphere_body(k)))
-      grid[key(w.sphere_position(k))].push_back(static_cast<int>(k));
+  for (size_t k = 0; k < w.sphere_count(); ++k) {
+    if (!w.body_active(w.sphere_body(k)) || !density.count(w.sphere_body(k))) continue;
+    const Eigen::Vector3d& c = w.sphere_position(k);
+    const int64_t x = cell_of(c.x()), y = cell_of(c.y()), z = cell_of(c.z());
+    if (x < x0 || y < y0 || z < z0 || x >= x0 + nx || y >= y0 + ny || z >= z0 + nz) continue;
+    grid[index(x, y, z)].push_back(static_cast<int>(k));
+  }
   int64_t solid = 0;
   double mass = 0;
   for (int i = 0; i < n; ++i)
@@ -258,19 +271,17 @@ Packing sample_packing(const Run& run, const Eigen::Vector3d& lo, const Eigen::V
         const Eigen::Vector3d p = lo + Eigen::Vector3d((i + 0.5) / n * (hi.x() - lo.x()),
                                                        (j + 0.5) / n * (hi.y() - lo.y()),
                                                        (l + 0.5) / n * (hi.z() - lo.z()));
+        const Eigen::Vector3d a = p - grown, b = p + grown;
         int found = -1;
-        for (int dx = -1; dx <= 1 && found < 0; ++dx)
-          for (int dy = -1; dy <= 1 && found < 0; ++dy)
-            for (int dz = -1; dz <= 1 && found < 0; ++dz) {
-              auto it = grid.find(key(p + cell * Eigen::Vector3d(dx, dy, dz)));
-              if (it == grid.end()) continue;
-              for (int k : it->second)
+        for (int64_t x = cell_of(a.x()); x <= cell_of(b.x()) && found < 0; ++x)
+          for (int64_t y = cell_of(a.y()); y <= cell_of(b.y()) && found < 0; ++y)
+            for (int64_t z = cell_of(a.z()); z <= cell_of(b.z()) && found < 0; ++z)
+              for (int k : grid[index(x, y, z)])
                 if ((w.sphere_position(k) - p).squaredNorm() <
                     w.sphere_radius(k) * w.sphere_radius(k)) {
                   found = k;
                   break;
                 }
-            }
         if (found < 0) continue;
         ++solid;
         mass += density.at(w.sphere_body(found));
