@@ -78,7 +78,10 @@ rockclump_test(test_dem
   dem/test_wall_lists.cpp
   dem/test_tube_wall.cpp
   dem/test_tunnel_visibility.cpp
-  dem/test_pile_angle.cpp)
+  dem/test_pile_angle.cpp
+  dem/test_sample_packing.cpp)
+# (The packing sample is the experiments' own, in dem's private headers.)
+target_include_directories(test_dem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 rockclump_test(test_experiments COST 100 dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)
 target_include_directories(test_experiments PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
