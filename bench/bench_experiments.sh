@@ -7,6 +7,8 @@
 # study's words.
 # Each row is printed as its experiment ends. With OUT=DIR in the environment each experiment's
 # curves, snapshots and JSON are kept in DIR/NAME (a long run is not lost with the scratch folder).
+# With ONLY="NAME ..." only those experiments run (fill, repose, wall-friction, compression,
+# hopper, tunnel).
 # Usage: bench/bench_experiments.sh [LIBRARY.json] [--particles N]
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "${1:-}"
@@ -16,6 +18,8 @@ if [ -n "${OUT:-}" ]; then mkdir -p "$OUT" && out="$(cd "$OUT" && pwd)"; fi
 printf "%-14s %-28s %12s %12s %10s\n" experiment result rockclump study "wall s"
 row() {  # experiment key study_value
   local j="$out/$1.json"
+  local e=${1%%_*}
+  if [ -n "${ONLY:-}" ] && [[ " $ONLY " != *" $e "* ]]; then return; fi
   [ -s "$j" ] || { printf "%-14s %-28s %12s %12s\n" "$1" "$2" failed "$3"; return; }
   python3 -c "import json,sys; d=json.load(open('$j')); print('%-14s %-28s %12.4g %12s %10.1f' % ('$1', '$2', d['$2'], '$3', d['wall_seconds']))"
 }
@@ -23,6 +27,7 @@ extra=("$@")
 run() {  # name experiment [--set ...]: its JSON into $out/NAME.json, its files into $out/NAME/
   local name=$1
   shift
+  if [ -n "${ONLY:-}" ] && [[ " $ONLY " != *" $1 "* ]]; then return; fi
   "$exe" experiment "$@" --library "$lib" --props "$props" --json "${extra[@]}" \
     -o "$out/$name" >"$out/$name.json" || echo "$name failed (above)" >&2
 }
