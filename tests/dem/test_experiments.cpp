@@ -277,6 +277,8 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
             "--set colour: unknown key 'colour'");
   EXPECT_EQ(refusal("tunnel", settings({{"diameter_mm", 500.0}})),
             "--set diameter_mm: must be between 5 and 200");
+  EXPECT_EQ(refusal("tunnel", settings({{"tube_friction", -0.1}})),
+            "--set tube_friction: must be between 0 and 2");
   EXPECT_EQ(refusal("tunnel",
                     settings({{"bed", std::string("layered")}, {"axis", std::string("vertical")}})),
             "--set bed: the layered bed is for horizontal tunnels");

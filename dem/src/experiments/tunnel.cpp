@@ -47,6 +47,7 @@ struct Setup {
   std::string bed = "real", method = "tube", axis = "horizontal";
   double diameter_m = 0.030;
   int steps = 6;
+  double tube_friction = 0.0;
 };
 
 Setup read_setup(const Params& p) {
@@ -56,6 +57,7 @@ Setup read_setup(const Params& p) {
   s.axis = p.text("axis", s.axis);
   s.diameter_m = p.number("diameter_mm", 1000 * s.diameter_m) / 1000;
   s.steps = static_cast<int>(p.number("steps", s.steps));
+  s.tube_friction = p.number("tube_friction", s.tube_friction);
   auto bad = [&](const std::string& key, const std::string& what, const std::string& hint) {
     throw DemError(p.where_of(key) + ": " + what, hint);
   };
@@ -68,6 +70,8 @@ Setup read_setup(const Params& p) {
   if (!(s.diameter_m >= 0.005 && s.diameter_m <= 0.2))
     bad("diameter_mm", "must be between 5 and 200", "the study used 15, 30 and 60 (90, 120)");
   if (s.steps < 1 || s.steps > 12) bad("steps", "must be between 1 and 12", "e.g. 6");
+  if (!(s.tube_friction >= 0 && s.tube_friction <= 2))
+    bad("tube_friction", "must be between 0 and 2", "0 (smooth, the default) to about 1");
   if (s.bed == "layered" && s.axis != "horizontal")
     bad("bed", "the layered bed is for horizontal tunnels", "use bed=annular for vertical ones");
   if (s.bed == "annular" && (s.axis != "vertical" || s.method != "tube"))
@@ -195,7 +199,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   // smooth (no friction): a tube with friction drags the clumps resting on it along as it is
   // pulled, and a dragged clump can overtake the tube's trailing end, which has no contact
   // (docs/experiments.md).
-  constexpr double kTubeFriction = 0.0;
+  const double kTubeFriction = su.tube_friction;
   int tube = -1, outer = -1;
   // The study placed the layered bed's tube "directly beneath the middle layer, during the
   // construction of the bed" (sec. 5.1.3): laid on the levelled bottom layer, not poured around.
