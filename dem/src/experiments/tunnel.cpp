@@ -195,11 +195,11 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   add_box(w, Lx, Ly, wall_top, props.wall_friction);
   const Eigen::Vector3d centre(Lx / 2, Ly / 2, 0);
 
-  // Tubes (tube removal only): the tube, and for the annular bed its outer tube. They are
-  // smooth (no friction): a tube with friction drags the clumps resting on it along as it is
+  // Tubes (tube removal only): the tube, and for the annular bed its outer tube. Smooth unless
+  // tube_friction is set: a tube with friction drags the clumps resting on it along as it is
   // pulled, and a dragged clump can overtake the tube's trailing end, which has no contact
   // (docs/experiments.md).
-  const double kTubeFriction = su.tube_friction;
+  const double tube_friction = su.tube_friction;
   int tube = -1, outer = -1;
   // The study placed the layered bed's tube "directly beneath the middle layer, during the
   // construction of the bed" (sec. 5.1.3): laid on the levelled bottom layer, not poured around.
@@ -210,17 +210,17 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   auto add_horizontal_tube = [&](double z) {
     tube_centre_m = z;
     tube = w.add_wall(tube_wall("tube", Eigen::Vector3d(0, Ly / 2, z), Eigen::Vector3d::UnitX(), R,
-                                -0.05, Lx + 0.05, kTubeFriction));
+                                -0.05, Lx + 0.05, tube_friction));
   };
   if (su.method == "tube" && !laid_tube) {
     if (horizontal)
       add_horizontal_tube(kTubeCentre_m);
     else
       tube = w.add_wall(
-          tube_wall("tube", centre, Eigen::Vector3d::UnitZ(), R, 0, wall_top, kTubeFriction));
+          tube_wall("tube", centre, Eigen::Vector3d::UnitZ(), R, 0, wall_top, tube_friction));
     if (su.bed == "annular")
       outer = w.add_wall(tube_wall("outer tube", centre, Eigen::Vector3d::UnitZ(), D_outer / 2, 0,
-                                   wall_top, kTubeFriction));
+                                   wall_top, tube_friction));
   }
   auto axis_distance = [&](const Eigen::Vector3d& x) {
     return std::hypot(x.x() - centre.x(), x.y() - centre.y());
