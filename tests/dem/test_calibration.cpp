@@ -431,7 +431,7 @@ TEST(Diagnose, RollingResistanceIsFoundByTheRollOffTest) {
   EXPECT_EQ(d.cause, "rolling_resistance") << describe(d);
   // The roll-off angle calibrates mu_r, so it is not held out from the extension: what the
   // baseline missed there falls by more than its noise, and the responses neither model was
-  // fitted to are predicted better.
+  // fitted to are predicted better (by less than their noise: docs/calibration.md).
   for (const auto& f : d.findings)
     if (f.measured.key() == "roll-off.angle_deg") {
       EXPECT_FALSE(f.fitted_baseline);
