@@ -33,8 +33,8 @@ TEST(PackingSample, TouchingSpheresOnACubicLatticeFillPiOverSixOfSpace) {
   // Spheres of radius r at the centres of cubes of side 2r: each cube holds one sphere's volume,
   // (4/3) pi r^3 of (2r)^3, a solid fraction of pi / 6; the bulk density is that times the particle
   // density. A region of 4 x 4 x 4 cubes sampled on 61^3 points gives it to within the grid's
-  // error (0.0007 for this grid, by the same count done by hand; a grid of 64, in step with the
-  // lattice, is 0.0077 off).
+  // error (0.0007 for this grid, by the same count in a separate script; a grid of 64, in step with
+  // the lattice, is 0.0077 off).
   dem::lab::Run run(properties());
   const double r = 0.01, L = 8 * r;
   for (int i = 0; i < 4; ++i)
