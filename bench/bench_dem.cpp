@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "bench_args.h"
 #include "clumplib/sphere_sum_mass.h"
 #include "dem/params.h"
 #include "dem/sphere_body.h"
@@ -39,13 +40,15 @@ dem::ParamValue str(const char* v) { return {std::string(v), "bench"}; }
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* usage = "bench_dem spheres|dense|clumps STEPS THREADS";
   if (argc != 4) {
-    std::fprintf(stderr, "usage: bench_dem spheres|dense|clumps STEPS THREADS\n");
+    std::fprintf(stderr, "usage: %s\n", usage);
     return 2;
   }
   const std::string which = argv[1];
-  const long steps = std::stol(argv[2]);
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::stoi(argv[3]));
+  const long steps = benchargs::integer(argv[2], 1, 100000000, usage);
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              benchargs::integer(argv[3], 1, 256, usage));
   // The anchors' law: kn = kt = 6.2e5 N/m, mu = 0.5, normal dashpot 9.468 N s/m (damping ratio
   // 0.23 for a sphere pair), no tangential dashpot.
   dem::Params c("bench");

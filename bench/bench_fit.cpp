@@ -1,7 +1,7 @@
 // The table behind Coetzee & Nel (2014) Fig. 5: clump volume error against N per shape class, on
 // every real scan in ../shared/scans, with the time per fit on one core; and the comparison with
 // the distance-transform start alone and with the CLUMP code's published figures.
-// Usage: bench_fit [N...]   (default 10 35 75)
+// Usage: bench_fit [--speed] [N...]   (default 10 35 75; --speed: only the 5k-face timing)
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "meshio/decimate_mesh.h"
 #include "meshio/load_mesh.h"
 #include "meshio/mass_properties.h"
@@ -44,7 +45,9 @@ int main(int argc, char** argv) {
   if (speed_only) --argc, ++argv;
   tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
   std::vector<int> Ns;
-  for (int i = 1; i < argc; ++i) Ns.push_back(std::stoi(argv[i]));
+  for (int i = 1; i < argc; ++i)
+    Ns.push_back(
+        static_cast<int>(benchargs::integer(argv[i], 1, 1000, "bench_fit [--speed] [N...]")));
   if (Ns.empty()) Ns = {10, 35, 75};
   const fs::path root = fs::path(testshapes::shared_dir()) / "scans";
   std::vector<testshapes::RealScan> files = testshapes::real_scans();

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "shapefit/clump_metrics.h"
 #include "shapefit/fit_clump.h"
 #include "simple_shapes.h"
@@ -182,7 +183,9 @@ double missing_plus_excess(const std::vector<clumplib::Sphere>& sp, const meshio
 
 int main(int argc, char** argv) {
   std::vector<int> Ns;
-  for (int i = 1; i < argc; ++i) Ns.push_back(std::atoi(argv[i]));
+  for (int i = 1; i < argc; ++i)
+    Ns.push_back(
+        static_cast<int>(benchargs::integer(argv[i], 1, 1000, "bench_volume_bound [N...]")));
   if (Ns.empty()) Ns = {10};
   // Half the CLUMP code's figures (|net|, its spheres inside): 12-22 % at N = 10, 7-15 % at 35,
   // 1-6 % at 75, over its shapes. Which figure is which shape is not given, so the goal for any

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "clumplib/library_io.h"
 #include "dem/checkpoint.h"
 #include "dem/dem_error.h"
@@ -60,9 +61,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: soak LIBRARY.json CPU_SECONDS [CLUMPS] [REPORT_SECONDS]\n");
     return 2;
   }
-  const double budget_s = std::stod(argv[2]);
-  const int clumps = argc > 3 ? std::stoi(argv[3]) : 70;
-  const double report_s = argc > 4 ? std::stod(argv[4]) : std::max(budget_s / 30, 1.0);
+  const char* usage = "soak LIBRARY.json CPU_SECONDS [CLUMPS] [REPORT_SECONDS]";
+  const double budget_s = benchargs::number(argv[2], 1, 1e6, usage);
+  const int clumps =
+      argc > 3 ? static_cast<int>(benchargs::integer(argv[3], 1, 100000, usage)) : 70;
+  const double report_s =
+      argc > 4 ? benchargs::number(argv[4], 0.01, 1e6, usage) : std::max(budget_s / 30, 1.0);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
   std::signal(SIGINT, on_stop);
   std::signal(SIGTERM, on_stop);
