@@ -272,10 +272,12 @@ Packing sample_packing(const Run& run, const Eigen::Vector3d& lo, const Eigen::V
                                                        (j + 0.5) / n * (hi.y() - lo.y()),
                                                        (l + 0.5) / n * (hi.z() - lo.z()));
         const Eigen::Vector3d a = p - grown, b = p + grown;
+        const int64_t xa = cell_of(a.x()), xb = cell_of(b.x()), ya = cell_of(a.y()),
+                      yb = cell_of(b.y()), za = cell_of(a.z()), zb = cell_of(b.z());
         int found = -1;
-        for (int64_t x = cell_of(a.x()); x <= cell_of(b.x()) && found < 0; ++x)
-          for (int64_t y = cell_of(a.y()); y <= cell_of(b.y()) && found < 0; ++y)
-            for (int64_t z = cell_of(a.z()); z <= cell_of(b.z()) && found < 0; ++z)
+        for (int64_t x = xa; x <= xb && found < 0; ++x)
+          for (int64_t y = ya; y <= yb && found < 0; ++y)
+            for (int64_t z = za; z <= zb && found < 0; ++z)
               for (int k : grid[index(x, y, z)])
                 if ((w.sphere_position(k) - p).squaredNorm() <
                     w.sphere_radius(k) * w.sphere_radius(k)) {
