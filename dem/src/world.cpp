@@ -226,6 +226,13 @@ int World::add_wall(const Wall& w) {
   return static_cast<int>(walls_.size()) - 1;
 }
 
+void World::stop_body(int b) {
+  Body& B = bodies_[body_at_[b]];
+  B.v.setZero();
+  B.L.setZero();
+  energy_started_ = false;
+}
+
 void World::remove_body(int b) {
   active_[body_at_[b]] = 0;
   energy_started_ = false;

@@ -123,11 +123,14 @@ TEST(Surrogate, APhysicalPriorWeighsANoisySlopeAgainstItselfAsBayesRuleDoes) {
   EXPECT_FALSE(dem::slope_prior("repose.angle_deg", "friction", b0, sd));
   EXPECT_FALSE(dem::slope_prior("repose.angle_deg", "wall_friction", b0, sd));
   // The roll-off rig lets only shape and rolling resistance act: every other slope is zero.
-  for (const char* p : {"friction", "wall_friction", "kn_N_m", "particle_density_kg_m3"}) {
-    ASSERT_TRUE(dem::slope_prior("roll-off.angle_deg", p, b0, sd)) << p;
-    EXPECT_EQ(b0, 0) << p;
+  for (const char* key :
+       {"roll-off.angle_deg", "roll-off.runout_time_s", "roll-off.drop_travel_m"}) {
+    for (const char* p : {"friction", "wall_friction", "kn_N_m", "particle_density_kg_m3"}) {
+      ASSERT_TRUE(dem::slope_prior(key, p, b0, sd)) << key << " " << p;
+      EXPECT_EQ(b0, 0) << key << " " << p;
+    }
+    EXPECT_FALSE(dem::slope_prior(key, "rolling_friction", b0, sd)) << key;
   }
-  EXPECT_FALSE(dem::slope_prior("roll-off.angle_deg", "rolling_friction", b0, sd));
   // Between platens: the stiffness goes as kn, the curve's shape with no scale.
   ASSERT_TRUE(dem::slope_prior("platen.stiffness_N_m", "kn_N_m", b0, sd));
   EXPECT_EQ(b0, 1);
@@ -429,14 +432,11 @@ TEST(Diagnose, HertzianContactsAreFoundByTheLoadCurveOfSingleClumpsBetweenPlaten
 TEST(Diagnose, RollingResistanceIsFoundByTheRollOffTest) {
   const auto d = diagnose_hidden("rolling_resistance", 14);
   EXPECT_EQ(d.cause, "rolling_resistance") << describe(d);
-  // The roll-off angle calibrates mu_r, so it is not held out from the extension: what the
-  // baseline missed there falls by more than its noise, and the responses neither model was
-  // fitted to are predicted better (by less than their noise: docs/calibration.md).
-  for (const auto& f : d.findings)
-    if (f.measured.key() == "roll-off.angle_deg") {
-      EXPECT_FALSE(f.fitted_baseline);
-      EXPECT_GT(std::abs(f.baseline_error_pct) - std::abs(f.extended_error_pct), f.noise_pct);
-    }
+  // The roll-off angle calibrates mu_r, so it is not held out from the extension; the roll-off's
+  // other two results are (how long a started clump takes to roll two sizes on, and how far a
+  // dropped one goes), and the mu_r fitted to the onset predicts them.
+  expect_heldout_gain(d, "roll-off.runout_time_s");
+  expect_heldout_gain(d, "roll-off.drop_travel_m");
   EXPECT_LT(d.heldout_chi2_extended, d.heldout_chi2_baseline) << describe(d);
 }
 

@@ -115,3 +115,32 @@ TEST(RollingResistance, WithoutItTheSphereRollsOn) {
   w.run_until(0.2);
   EXPECT_NEAR(w.bodies()[0].v.x(), v0, 0.01);
 }
+
+// A hand that stops a body (World::stop_body, the roll-off's laying down) takes its velocity and
+// its spin and nothing else: from there it falls from rest, x = x0 + g t^2 / 2 and v = g t
+// (velocity Verlet is exact for a constant force), and turns no more.
+TEST(StopBody, AStoppedBodyFallsFromRestAndTurnsNoMore) {
+  const double g = 9.81, dt = 1e-5;
+  dem::World w(dem::ContactLaw::from_params(
+                   testdem::contact({{"normal", "linear"}, {"kn_N_m", 1e5}, {"ks_N_m", 1e5}})),
+               testdem::settings(dt));
+  auto b = dem::sphere_body(
+      {{Eigen::Vector3d(0.004, 0, 0), 0.01}, {Eigen::Vector3d(-0.004, 0, 0), 0.01}}, 2610,
+      Eigen::Vector3d(0, 0, 1));
+  b.velocity_m_s = Eigen::Vector3d(2, -1, 3);
+  b.angular_velocity_rad_s = Eigen::Vector3d(5, 7, -3);
+  w.add_body(b);
+  w.run_until(0.01);
+  w.stop_body(0);
+  EXPECT_EQ(w.bodies()[0].v.norm(), 0.0);
+  EXPECT_EQ(w.bodies()[0].omega().norm(), 0.0);
+  const Eigen::Vector3d x0 = w.bodies()[0].x;
+  const Eigen::Quaterniond q0 = w.bodies()[0].q;
+  const double t0 = w.time_s();
+  w.run_until(t0 + 0.1);
+  const double t = w.time_s() - t0;
+  EXPECT_NEAR(w.bodies()[0].v.z(), -g * t, 1e-9);
+  EXPECT_NEAR((w.bodies()[0].x - x0).z(), -0.5 * g * t * t, 1e-9);
+  EXPECT_NEAR((w.bodies()[0].x - x0).head<2>().norm(), 0.0, 1e-12);
+  EXPECT_NEAR(w.bodies()[0].q.angularDistance(q0), 0.0, 1e-12);
+}

@@ -164,6 +164,9 @@ class World {
   size_t contact_count() const { return contacts_this_step_; }
   // Removes a body (its spheres no longer interact); indices of other bodies are kept.
   void remove_body(int b);
+  // Stops a body where it is (no velocity, no spin), as a hand holding it would; the energy
+  // budget starts again.
+  void stop_body(int b);
   bool body_active(int b) const { return active_[body_at_[b]]; }
   // Gravity may change during a run (a tilting test turns it instead of the plane).
   void set_gravity(const Eigen::Vector3d& g_m_s2) {

@@ -341,6 +341,14 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
       what += ": the discharge rate is wrong at this opening";
     else if (k == "roll-off.angle_deg")
       what += ": single clumps start to move at the wrong angle (rolling, not friction)";
+    else if (k == "roll-off.drop_travel_m")
+      what += std::string(": single clumps go too ") +
+              (f.baseline > f.measured.value ? "far" : "short a way") +
+              " after a drop (rolling resistance, not friction)";
+    else if (k == "roll-off.runout_time_s")
+      what += std::string(": single clumps roll on too ") +
+              (f.baseline < f.measured.value ? "fast" : "slowly") +
+              " once started (rolling resistance, not friction)";
     out.patterns.push_back(what);
   }
   // The study's first finding: at the start, with the measured particle density, the bulk

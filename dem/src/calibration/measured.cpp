@@ -31,6 +31,8 @@ std::vector<std::string> measurable_responses() {
           "wall-friction.friction_coefficient",
           "roll-off.angle_deg",
           "roll-off.rolled_fraction",
+          "roll-off.runout_time_s",
+          "roll-off.drop_travel_m",
           "platen.stiffening",
           "platen.stiffness_N_m",
           "hopper.discharge_rate_0.15_m_kg_s",
@@ -51,7 +53,8 @@ std::string implausible(const std::string& key, double v) {
   if (ends("_deg") && !(v > 0 && v < 90)) return "an angle must be between 0 and 90 degrees";
   if (ends("friction_coefficient") && !(v > 0 && v <= 10))
     return "a friction coefficient must be between 0 and 10";
-  if ((ends("_N_m") || ends("_kg") || ends("_kg_s") || ends("_m") || ends("stiffening")) &&
+  if ((ends("_N_m") || ends("_kg") || ends("_kg_s") || ends("_m") || ends("_time_s") ||
+       ends("stiffening")) &&
       !(v > 0))
     return "must be positive";
   return "";

@@ -25,7 +25,9 @@ bool slope_prior(const std::string& key, const std::string& param, double& mean,
   // and the stiffness out. Its slope in every other parameter is zero by construction; what the
   // runs show of one is their chaos (a clump tips a step earlier or later), which is noise.
   if (test == "roll-off" && param != "rolling_friction")
-    return prior(0, key == "roll-off.angle_deg" ? 0.05 : 0.002);
+    return prior(0, key == "roll-off.angle_deg"                                          ? 0.05
+                    : key == "roll-off.runout_time_s" || key == "roll-off.drop_travel_m" ? 0.01
+                                                                                         : 0.002);
   const bool density = param == "particle_density_kg_m3";
   if (!density && param != "kn_N_m" && param != "youngs_modulus_Pa") return false;
   if (key == "compression.bulk_stiffness_full_size_N_m")

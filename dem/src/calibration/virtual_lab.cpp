@@ -24,6 +24,7 @@ double uncertainty_floor(const std::string& quantity, double value) {
   if (quantity == "porosity" || quantity == "rolled_fraction") return 0.005;
   if (quantity == "friction_coefficient") return 0.01;
   if (quantity == "stiffening") return 0.02;
+  if (quantity == "runout_time_s") return 0.01;  // a video at 100 frames a second
   return 0.01 * std::abs(value);
 }
 
