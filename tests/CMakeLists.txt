@@ -88,7 +88,8 @@ target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${
 rockclump_test(test_calibration COST 100 dem/test_calibration.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp
   ${PROJECT_SOURCE_DIR}/tools/src/measured_io.cpp ${PROJECT_SOURCE_DIR}/tools/src/library_builder.cpp
   ${PROJECT_SOURCE_DIR}/tools/src/calibration_jobs.cpp)
-target_include_directories(test_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
+target_include_directories(test_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tools/src
+  ${PROJECT_SOURCE_DIR}/dem/src)
 target_compile_definitions(test_calibration PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 rockclump_test(test_layering test_layering.cpp)
 

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "calibration/calibration_util.h"
 #include "calibration_jobs.h"
 #include "clumplib/library_io.h"
 #include "dem/calibrate.h"
@@ -139,6 +140,31 @@ TEST(Surrogate, APhysicalPriorWeighsANoisySlopeAgainstItselfAsBayesRuleDoes) {
 }
 
 // The main job hands the calibration's lab runs to the diagnosis through calibration.json.
+// A surrogate is a function of its model's free microproperties, everything else held: a run
+// that differs in one the model holds fixed (a rolling extension's mu_r, a sweep's damping) is
+// not a sample of it, whatever its family; the stiffness that does not act (E for a linear
+// contact) does not count.
+TEST(Surrogate, ARunThatDiffersInAMicropropertyTheModelHoldsIsNotOneOfItsSamples) {
+  dem::Microproperties model;
+  const std::vector<std::string> free = {"particle_density_kg_m3", "friction", "kn_N_m"};
+  dem::Microproperties run = model;
+  run.friction = 0.9, run.kn_N_m *= 2, run.particle_density_kg_m3 = 1610;
+  EXPECT_TRUE(dem::same_model(run, model, free));
+  run.youngs_modulus_Pa *= 3;  // does not act in a linear contact
+  EXPECT_TRUE(dem::same_model(run, model, free));
+  for (const char* held : {"rolling_friction", "damping_ratio", "wall_friction"}) {
+    dem::Microproperties other = model;
+    other.set(held, other.get(held) + 0.1);
+    EXPECT_FALSE(dem::same_model(other, model, free)) << held;
+    std::vector<std::string> with = free;
+    with.push_back(held);
+    EXPECT_TRUE(dem::same_model(other, model, with)) << held;
+  }
+  dem::Microproperties mesh = model;
+  mesh.mass_model = "mesh";
+  EXPECT_FALSE(dem::same_model(mesh, model, free));
+}
+
 TEST(LabRuns, JsonRoundTripKeepsEveryMicropropertyModelChoiceAndResponse) {
   dem::LabRun r;
   r.micro.mass_model = "mesh";

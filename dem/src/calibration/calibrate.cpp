@@ -189,9 +189,11 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
   std::vector<const Response*> fit;
   for (const std::string& k : fit_keys) fit.push_back(&need(d, k));
   const std::vector<std::string> keys = simulated_keys(d);
+  std::vector<std::string> free_names;
+  for (const FreeParameter& p : free) free_names.push_back(p.name);
   std::vector<LabRun> family;
   for (const LabRun& r : previous)
-    if (same_family(r.micro, initial)) family.push_back(r);
+    if (same_model(r.micro, initial, free_names)) family.push_back(r);
   auto run = [&](const Microproperties& m) {
     LabRun r{m, run_lab(lib, m, keys, o.lab)};
     c.runs.push_back(r);

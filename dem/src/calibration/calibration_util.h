@@ -1,7 +1,9 @@
 // What the calibration sources share: the response and parameter scales. Internal to dem.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "dem/calibrate.h"
 
@@ -28,10 +30,27 @@ inline double coordinate(const FreeParameter& p, const Microproperties& m) {
 inline double from_coordinate(const FreeParameter& p, double u) {
   return p.log_scale ? std::exp(u) : u;
 }
-// Model family: runs of one family may share a surrogate.
+// Model family: the same mass model, contact law and clumps (an extension of another family
+// borrows the baseline's slopes instead of sharing its runs).
 inline bool same_family(const Microproperties& a, const Microproperties& b) {
   return a.mass_model == b.mass_model && a.normal == b.normal &&
          a.spheres_per_clump == b.spheres_per_clump;
+}
+// A run is a sample of a model's surrogate when it is of the model's family and agrees with it
+// on every microproperty the model holds fixed: the surrogate is a function of the free ones
+// alone. (A run of the rolling extension, mu_r > 0, is not a sample of a model without rolling
+// resistance; taken as one, its roll-off results read as slopes in the other parameters, and
+// the model's predictions as far less certain than they are.) Stiffness: kn for a linear
+// contact, E for a Hertzian one; the other does not act.
+inline bool same_model(const Microproperties& a, const Microproperties& b,
+                       const std::vector<std::string>& free) {
+  if (!same_family(a, b)) return false;
+  for (const std::string& n : microproperty_names()) {
+    if (std::find(free.begin(), free.end(), n) != free.end()) continue;
+    if (n == (a.normal == "linear" ? "youngs_modulus_Pa" : "kn_N_m")) continue;
+    if (a.get(n) != b.get(n)) return false;
+  }
+  return true;
 }
 
 }  // namespace dem

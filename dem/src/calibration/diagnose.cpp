@@ -94,10 +94,12 @@ void evaluate(ModelFit& f, const std::vector<LabRun>& family, const Surrogate* k
   f.score = f.chi2 + counted(f) * std::log(static_cast<double>(d.responses.size()));
 }
 
-std::vector<LabRun> family_of(const std::vector<LabRun>& runs, const Microproperties& m) {
+// The runs that sample the model at m with those microproperties free (same_model).
+std::vector<LabRun> family_of(const std::vector<LabRun>& runs, const Microproperties& m,
+                              const std::vector<std::string>& free) {
   std::vector<LabRun> out;
   for (const LabRun& r : runs)
-    if (same_family(r.micro, m)) out.push_back(r);
+    if (same_model(r.micro, m, free)) out.push_back(r);
   return out;
 }
 
@@ -224,7 +226,9 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
   out.baseline.free = base_free;
   out.baseline.fit_keys = base_fit;
   out.baseline.converged = base.converged;
-  const Surrogate base_surrogate = Surrogate::fit(runs, free, keys, nullptr, &out.noise);
+  // (Earlier runs of another model, say the study's sweeps of the damping, are not its samples.)
+  const std::vector<LabRun> base_runs = family_of(runs, base.final, base_free);
+  const Surrogate base_surrogate = Surrogate::fit(base_runs, free, keys, nullptr, &out.noise);
   // The noise pooled: the start's seed-to-seed spread (seeds - 1 degrees of freedom) with the
   // scatter of all the baseline's runs about the surrogate (runs - fitted coefficients degrees
   // of freedom, each run weighed by its seeds). Two seeds alone give a spread that is often off
@@ -236,7 +240,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     double ss = std::pow(repeat.spread.at(k) / t_scale(v0), 2) * (lo.seeds - 1);
     double dof = lo.seeds - 1;
     int rows = 0;
-    for (const LabRun& r : runs) {
+    for (const LabRun& r : base_runs) {
       if (!r.lab.value.count(k)) continue;
       const double e =
           transform(k, r.lab.value.at(k)) - transform(k, base_surrogate.predict(k, r.micro));
@@ -246,7 +250,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     int varied = 0;
     for (const FreeParameter& p : free) {
       double lo_v = INFINITY, hi_v = -INFINITY;
-      for (const LabRun& r : runs)
+      for (const LabRun& r : base_runs)
         lo_v = std::min(lo_v, r.micro.get(p.name)), hi_v = std::max(hi_v, r.micro.get(p.name));
       varied += hi_v > lo_v;
     }
@@ -254,7 +258,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     if (dof > 0) out.noise[k] = std::sqrt(ss / dof) * t_scale(v0);
   }
   co.noise = out.noise;
-  evaluate(out.baseline, runs, nullptr, d, out.noise);
+  evaluate(out.baseline, base_runs, nullptr, d, out.noise);
 
   // d. Every candidate extension, re-calibrated from the baseline's values.
   for (const Extension& e : extension_registry()) {
@@ -281,7 +285,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     f.free = names;
     f.fit_keys = fit_keys;
     f.converged = c.converged;
-    evaluate(f, family_of(runs, c.final), same ? nullptr : &base_surrogate, d, out.noise);
+    evaluate(f, family_of(runs, c.final, names), same ? nullptr : &base_surrogate, d, out.noise);
     out.candidates.push_back(f);
   }
 
