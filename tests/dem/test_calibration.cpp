@@ -458,10 +458,11 @@ TEST(Diagnose, HertzianContactsAreFoundByTheLoadCurveOfSingleClumpsBetweenPlaten
 TEST(Diagnose, RollingResistanceIsFoundByTheRollOffTest) {
   const auto d = diagnose_hidden("rolling_resistance", 14);
   EXPECT_EQ(d.cause, "rolling_resistance") << describe(d);
-  // The roll-off angle calibrates mu_r, so it is not held out from the extension; the roll-off's
-  // other two results are (how long a started clump takes to roll two sizes on, and how far a
-  // dropped one goes), and the mu_r fitted to the onset predicts them.
-  expect_heldout_gain(d, "roll-off.runout_time_s");
+  // The run-out (how long a started clump takes to roll two sizes on) calibrates mu_r, so it is
+  // not held out from the extension; the roll-off's other two results are (the tilt at which a
+  // clump starts, and how far a dropped one goes), and the mu_r fitted to the run-out predicts
+  // them.
+  expect_heldout_gain(d, "roll-off.angle_deg");
   expect_heldout_gain(d, "roll-off.drop_travel_m");
   EXPECT_LT(d.heldout_chi2_extended, d.heldout_chi2_baseline) << describe(d);
 }

@@ -25,9 +25,10 @@ struct Extension {
   const char* summary;
   // Changes the baseline microproperties (a model switch, a fixed value taken from the data).
   void (*apply)(Microproperties& m, const MeasuredData& measured);
-  std::vector<std::string> adds;      // microproperties made free
-  std::vector<std::string> removes;   // baseline free microproperties it fixes
-  std::vector<std::string> fit_add;   // responses it also calibrates on (when measured)
+  std::vector<std::string> adds;     // microproperties made free
+  std::vector<std::string> removes;  // baseline free microproperties it fixes
+  // The response it also calibrates on: the first of these the data holds, in order of preference.
+  std::vector<std::string> fit_add;
   std::vector<std::string> fit_drop;  // responses it no longer calibrates on
 };
 

@@ -84,7 +84,12 @@ std::vector<std::pair<std::string, std::string>> calibration_order(
     if (n == "wall_friction") add(n, "wall-friction.friction_coefficient");
     if (n == "kn_N_m" || n == "youngs_modulus_Pa")
       add(n, "compression.bulk_stiffness_full_size_N_m");
-    if (n == "rolling_friction" && d.find("roll-off.angle_deg")) add(n, "roll-off.angle_deg");
+    if (n == "rolling_friction")
+      for (const std::string& k : rolling_fit_keys())
+        if (d.find(k)) {
+          add(n, k.c_str());
+          break;
+        }
   }
   return order;
 }

@@ -30,6 +30,14 @@ inline double coordinate(const FreeParameter& p, const Microproperties& m) {
 inline double from_coordinate(const FreeParameter& p, double u) {
   return p.log_scale ? std::exp(u) : u;
 }
+// What mu_r is calibrated to, in order of preference: the run-out first, as it is the roll-off
+// result whose noise is smallest against what mu_r changes (4 % against about 50 % from mu_r 0
+// to 0.45 at 40 clumps) and a started clump's roll depends on nothing but its shape and mu_r;
+// the onset angle when it is all the data has.
+inline const std::vector<std::string>& rolling_fit_keys() {
+  static const std::vector<std::string> keys = {"roll-off.runout_time_s", "roll-off.angle_deg"};
+  return keys;
+}
 // Model family: the same mass model, contact law and clumps (an extension of another family
 // borrows the baseline's slopes instead of sharing its runs).
 inline bool same_family(const Microproperties& a, const Microproperties& b) {

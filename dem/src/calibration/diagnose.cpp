@@ -139,7 +139,7 @@ const std::vector<Extension>& extension_registry() {
        [](Microproperties& m, const MeasuredData&) { m.rolling_friction = 0; },
        {"rolling_friction"},
        {},
-       {"roll-off.angle_deg"},
+       rolling_fit_keys(),
        {}},
       {"wall_friction",
        "wall friction free (fitted to the bulk responses) instead of taken from the tilt test",
@@ -270,7 +270,10 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     for (const auto& k : base_fit)
       if (!contains(e.fit_drop, k)) fit_keys.push_back(k);
     for (const auto& k : e.fit_add)
-      if (d.find(k) && !contains(fit_keys, k)) fit_keys.push_back(k);
+      if (d.find(k)) {
+        if (!contains(fit_keys, k)) fit_keys.push_back(k);
+        break;
+      }
     std::vector<FreeParameter> ef;
     for (const auto& n : names) ef.push_back(free_parameter(n));
     say(std::string("calibrating with ") + e.name);
@@ -380,7 +383,9 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
   auto considered = [&](const char* n) {
     return o.candidates.empty() || contains(o.candidates, n);
   };
-  if (considered("rolling_resistance") && !d.find("roll-off.angle_deg"))
+  if (considered("rolling_resistance") &&
+      std::none_of(rolling_fit_keys().begin(), rolling_fit_keys().end(),
+                   [&](const std::string& k) { return d.find(k) != nullptr; }))
     out.notes.push_back(
         "rolling resistance and particle friction both raise the angle of repose: with these "
         "tests they cannot be told apart. Add the roll-off test (single clumps on a tilted "
