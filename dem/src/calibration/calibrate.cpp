@@ -85,11 +85,7 @@ std::vector<std::pair<std::string, std::string>> calibration_order(
     if (n == "kn_N_m" || n == "youngs_modulus_Pa")
       add(n, "compression.bulk_stiffness_full_size_N_m");
     if (n == "rolling_friction")
-      for (const std::string& k : rolling_fit_keys())
-        if (d.find(k)) {
-          add(n, k.c_str());
-          break;
-        }
+      if (const std::string* k = first_measured(rolling_fit_keys(), d)) add(n, k->c_str());
   }
   return order;
 }

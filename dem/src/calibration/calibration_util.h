@@ -38,6 +38,13 @@ inline const std::vector<std::string>& rolling_fit_keys() {
   static const std::vector<std::string> keys = {"roll-off.runout_time_s", "roll-off.angle_deg"};
   return keys;
 }
+// The first of these keys that the data holds, or null.
+inline const std::string* first_measured(const std::vector<std::string>& keys,
+                                         const MeasuredData& d) {
+  for (const std::string& k : keys)
+    if (d.find(k)) return &k;
+  return nullptr;
+}
 // Model family: the same mass model, contact law and clumps (an extension of another family
 // borrows the baseline's slopes instead of sharing its runs).
 inline bool same_family(const Microproperties& a, const Microproperties& b) {

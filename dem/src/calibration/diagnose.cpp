@@ -269,11 +269,8 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     std::vector<std::string> fit_keys;
     for (const auto& k : base_fit)
       if (!contains(e.fit_drop, k)) fit_keys.push_back(k);
-    for (const auto& k : e.fit_add)
-      if (d.find(k)) {
-        if (!contains(fit_keys, k)) fit_keys.push_back(k);
-        break;
-      }
+    if (const std::string* k = first_measured(e.fit_add, d))
+      if (!contains(fit_keys, *k)) fit_keys.push_back(*k);
     std::vector<FreeParameter> ef;
     for (const auto& n : names) ef.push_back(free_parameter(n));
     say(std::string("calibrating with ") + e.name);
@@ -383,9 +380,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
   auto considered = [&](const char* n) {
     return o.candidates.empty() || contains(o.candidates, n);
   };
-  if (considered("rolling_resistance") &&
-      std::none_of(rolling_fit_keys().begin(), rolling_fit_keys().end(),
-                   [&](const std::string& k) { return d.find(k) != nullptr; }))
+  if (considered("rolling_resistance") && !first_measured(rolling_fit_keys(), d))
     out.notes.push_back(
         "rolling resistance and particle friction both raise the angle of repose: with these "
         "tests they cannot be told apart. Add the roll-off test (single clumps on a tilted "
