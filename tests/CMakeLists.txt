@@ -79,7 +79,8 @@ rockclump_test(test_dem
   dem/test_tube_wall.cpp
   dem/test_tunnel_visibility.cpp
   dem/test_pile_angle.cpp
-  dem/test_sample_packing.cpp)
+  dem/test_sample_packing.cpp
+  dem/test_pour_order.cpp)
 # (The packing sample is the experiments' own, in dem's private headers.)
 target_include_directories(test_dem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 rockclump_test(test_experiments COST 100 dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)

@@ -85,6 +85,19 @@ std::vector<int> add_box(World& w, double sx, double sy, double h, double fricti
   return ids;
 }
 
+std::vector<int> pour_order(const std::vector<int>& templates, int count, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<int> order(static_cast<size_t>(std::max(0, count))), deck = templates;
+  if (deck.empty()) return {};
+  for (size_t i = 0; i < order.size(); ++i) {
+    const size_t k = i % deck.size();
+    if (k == 0)  // Fisher-Yates, spelled out so that the order is the same on every platform
+      for (size_t j = deck.size() - 1; j > 0; --j) std::swap(deck[j], deck[rng() % (j + 1)]);
+    order[i] = deck[k];
+  }
+  return order;
+}
+
 void pour(Run& run, const clumplib::Library& lib, const Properties& props, int count,
           const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint64_t seed, int enough,
           const PourShape& shape) {
@@ -104,9 +117,7 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
   if (candidates.empty())
     throw DemError("no clump of the library fits the pouring region",
                    "use a larger container (fewer --particles cuts it)");
-  std::mt19937_64 rng(seed);
-  std::vector<int> order(count);
-  for (int& t : order) t = candidates[rng() % candidates.size()];
+  std::vector<int> order = pour_order(candidates, count, seed);
   InsertSpec s;
   s.spheres_per_clump = props.spheres_per_clump;
   s.mass_model = props.mass_model;

@@ -56,6 +56,15 @@ struct PourShape {
   double speed_m_s = 1.0;  // downward, as inserted: poured, not dropped from rest
 };
 
+// The order in which a pour takes its clumps: `count` template indices drawn as from shuffled
+// decks, each deck holding every one of `templates` once, so that any run of the order holds
+// each template nearly equally often and a reduced box carries the library's proportions.
+// Drawn independently instead, the 40 clumps of a reduced box, from a library whose sphere-sum
+// to union volume ratios run from 1.14 to 2.49, moved its bulk density (mass model
+// `uncorrected`) by 7 % from seed to seed; from decks, by 3.4 % (one standard deviation over 32
+// seeds, docs/calibration.md). Empty when `templates` is.
+std::vector<int> pour_order(const std::vector<int>& templates, int count, uint64_t seed);
+
 // Pours `count` clumps from a region [lo, hi] (seeded), recording their templates and volumes.
 // When no more fit for 3 s of pouring, the pour ends if at least `enough` are in (negative: all
 // are needed), else throws DemError. With `enough` in and the bed at rest, the rest of the 3 s
