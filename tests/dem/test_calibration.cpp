@@ -95,6 +95,47 @@ TEST(Surrogate, AFamilyWithOneRunBorrowsTheBaselinesSlopes) {
   EXPECT_NEAR(s.leverage("repose.angle_deg", own[0].micro), 1.0, 1e-9);
 }
 
+// The roll-off's onset angle rises about 5 deg from mu_r 0 to 0.3 and then stays (a scan of
+// the calibration library, docs/calibration.md). Runs at 0 (the baseline's), the design's step to
+// 0.3 and an optimum at 0.6: the straight line through them, pinned by the many runs at 0,
+// misses the knee and the plateau by more than a seed's noise; the surrogate's bend along mu_r
+// follows the runs there. A response that is straight gets next to no bend: its residuals are
+// noise.
+TEST(Surrogate, AResponseThatSaturatesAlongTheRollingCoefficientIsFollowedNearItsRuns) {
+  const std::string key = "roll-off.angle_deg";
+  auto angle = [](double mu) { return 36 + 5 * std::min(mu / 0.3, 1.0); };
+  const double mus[] = {0, 0, 0, 0, 0, 0, 0, 0, 0.3, 0.6};
+  const double scatter[] = {0.4, -0.6, 0.2, -0.1, 0.5, -0.3, 0.1, -0.2, 0.3, -0.3};
+  std::vector<dem::LabRun> bent, straight;
+  for (int i = 0; i < 10; ++i) {
+    dem::LabRun r;
+    r.micro.rolling_friction = mus[i];
+    r.lab.value[key] = angle(mus[i]) + scatter[i];
+    bent.push_back(r);
+    r.lab.value[key] = 36 + 10 * mus[i] + scatter[i];
+    straight.push_back(r);
+  }
+  const std::vector<dem::FreeParameter> p = {dem::free_parameter("rolling_friction")};
+  const dem::SeedNoise noise = {{key, 0.5}};
+  const auto line = dem::Surrogate::fit(bent, p, {key}, nullptr);  // no noise known: a line
+  const auto s = dem::Surrogate::fit(bent, p, {key}, nullptr, &noise);
+  dem::Microproperties m;
+  m.rolling_friction = 0.3;
+  EXPECT_GT(angle(0.3) - line.predict(key, m), 1.5);  // below the knee
+  EXPECT_NEAR(s.predict(key, m), angle(0.3), 0.3);
+  m.rolling_friction = 0.6;
+  EXPECT_GT(line.predict(key, m) - angle(0.6), 0.5);  // above the plateau
+  EXPECT_NEAR(s.predict(key, m), angle(0.6), 0.3);
+  m.rolling_friction = 0;
+  EXPECT_NEAR(s.predict(key, m), angle(0), 0.25);
+  const auto line_s = dem::Surrogate::fit(straight, p, {key}, nullptr);
+  const auto bend_s = dem::Surrogate::fit(straight, p, {key}, nullptr, &noise);
+  for (double mu : {0.0, 0.3, 0.6}) {
+    m.rolling_friction = mu;
+    EXPECT_NEAR(bend_s.predict(key, m), line_s.predict(key, m), 0.1) << mu;
+  }
+}
+
 // One step along kn in which the bulk stiffness fell, by less than its seed noise: Bayes's rule
 // weighs the runs' slope against the physical prior's (0.8 +- 0.3 per e-fold) by their
 // information, S_xx / noise^2 against 1 / sd^2, and the posterior rises as the prior does.
@@ -272,6 +313,38 @@ std::string describe(const dem::Diagnosis& d) {
 }
 
 }  // namespace
+
+// A lab whose bulk stiffness is proportional to kn^0.8 and whose runs blow up below kn = 8e5 N/m
+// (as a soft contact under a heavy clump overlaps too far at the pour's impact), asked for a
+// stiffness that needs kn near 4.4e5: the optimum's run fails, the calibration tries again
+// halfway back towards its start (in log kn: near 8.7e5, which runs) and says so, instead of
+// ending; its result is the verified point that fits best, never behind the start. The lab is
+// the recall hook alone: no clump is simulated.
+TEST(Calibrate, AnOptimumWhoseRunBlowsUpIsTriedHalfwayBackAndTheFitEndsNoWorseThanItsStart) {
+  const std::string key = "compression.bulk_stiffness_full_size_N_m";
+  auto stiffness = [](double kn) { return 1e6 * std::pow(kn / 1.72e6, 0.8); };
+  dem::MeasuredData d;
+  d.responses.push_back({"compression", "bulk_stiffness_full_size_N_m", stiffness(4.4e5), 2e4});
+  dem::CalibrationOptions o;
+  o.lab.recall = [&](const dem::Microproperties& m, const std::vector<std::string>&,
+                     const dem::LabOptions&, dem::LabResult& out) {
+    if (m.kn_N_m < 8e5)
+      throw dem::DemError("overlap of 60 % of a sphere's radius between body 3 and wall 'floor'");
+    out.value[key] = stiffness(m.kn_N_m);
+    out.spread[key] = 0;
+    return true;
+  };
+  const dem::Microproperties start;  // kn 1.72e6
+  const auto c = dem::calibrate_joint(clumplib::Library{}, d, start,
+                                      {dem::free_parameter("kn_N_m")}, {key}, o, {});
+  std::string log;
+  for (const std::string& l : c.log) log += l + "\n";
+  EXPECT_NE(log.find("halfway back"), std::string::npos) << log;
+  EXPECT_GE(c.final.kn_N_m, 8e5) << log;
+  EXPECT_LT(c.final.kn_N_m, 0.75 * start.kn_N_m) << log;  // it moved towards the measured
+  EXPECT_LT(std::abs(c.final_lab.value.at(key) - d.responses[0].value),
+            std::abs(stiffness(start.kn_N_m) - d.responses[0].value));
+}
 
 // The study's procedure recovers a known truth: the virtual lab measures bulk density and wall
 // friction for particle density 2000 kg/m3 and wall friction 0.45; one pass of sweeps from the

@@ -68,6 +68,14 @@ bool slope_prior(const std::string& key, const std::string& param, double& mean,
 // slopes with a physical prior (slope_prior) are the posterior's: the runs' evidence weighed
 // against the prior's (P = noise^2 / sd^2 on those slopes), so that one step along kn whose
 // bulk stiffness moved less than its seed noise cannot give that stiffness a falling slope.
+// Along a parameter taken in its own units (log_scale false: the rolling coefficient mu_r) a
+// response may bend, and a straight line does not follow it: from mu_r 0 to 0.3 the roll-off's
+// onset angle rises 5 deg and then stays, while its run-out stays and then rises
+// (docs/calibration.md). Once the runs hold three or more values of such a parameter, the
+// prediction adds a smooth correction along it: a Gaussian process fitted to the residuals of
+// the straight line (squared-exponential, correlation length the parameter's step, each run's
+// noise its seed noise over its seeds, the amplitude by maximum likelihood, so zero when the
+// residuals are noise alone). Slopes and leverage are the straight line's.
 class Surrogate {
  public:
   // Inputs: runs, parameters, response keys; `known` (may be null): a surrogate whose slopes
@@ -89,7 +97,18 @@ class Surrogate {
     std::vector<int> unknown;    // parameters fitted from the runs
     std::vector<double> centre;  // mean coordinate of each unknown parameter over the runs
     Eigen::MatrixXd inverse;     // (X' W X)^-1 over intercept and unknown slopes
+    // The bend along linear-scale parameters (empty when none): which, their correlation
+    // lengths, the runs' coordinates along them (runs x bend), K^-1 e and the amplitude.
+    std::vector<int> bend;
+    std::vector<double> bend_length;
+    Eigen::MatrixXd bend_at;
+    Eigen::VectorXd bend_weight;
+    double bend_variance = 0;
   };
+  static void fit_bend(Model& model, const std::vector<FreeParameter>& params,
+                       const std::vector<const LabRun*>& have, const Eigen::VectorXd& e,
+                       double noise_t);
+  double bend(const Model& md, const Microproperties& m) const;
   std::vector<FreeParameter> params_;
   std::map<std::string, Model> models_;
 };

@@ -225,8 +225,23 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
     m.set(p.name, std::clamp(p.log_scale ? v * p.step : v + p.step, p.lo, p.hi));
     run(m);
   }
+  // The calibration ends at the verified point (the start included) whose runs fit the fitted
+  // responses best, so that it is never worse than its start: a model that nests the start (an
+  // extension at its parameter's neutral value) cannot end behind it on a surrogate's whim.
+  auto verified_chi2 = [&](const LabResult& lab) -> double {
+    double chi2 = 0;
+    for (const Response* r : fit) {
+      if (!lab.value.count(r->key())) return INFINITY;
+      const double z = z_score(*r, lab.value.at(r->key()),
+                               residual_sigma(*r, o.noise, 1.0 / std::max(1, lab.seeds)));
+      chi2 += z * z;
+    }
+    return chi2;
+  };
   Microproperties best = initial;
   LabResult best_lab = c.initial_lab;
+  double best_chi2 = verified_chi2(c.initial_lab);
+  std::string kept = "the start";
   for (int round = 1; round <= o.max_rounds; ++round) {
     const Surrogate s = Surrogate::fit(family, free, keys, known, &o.noise);
     // Weighted least squares on the surrogate, with a weak prior towards the start (a factor
@@ -277,20 +292,46 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
       // BOBYQA may stop at its round-off limit: x holds the best point found.
     }
     Microproperties m = initial;
-    std::string line = "round " + std::to_string(round) + ":";
-    for (size_t i = 0; i < free.size(); ++i) {
-      m.set(free[i].name, from_coordinate(free[i], x[i]));
-      line += " " + free[i].name + " " + fmt("%.4g", m.get(free[i].name));
+    for (size_t i = 0; i < free.size(); ++i) m.set(free[i].name, from_coordinate(free[i], x[i]));
+    // The surrogate is linear and knows nothing of where the lab stops being physical: an
+    // optimum far out (a soft spring under a heavy clump, say) may blow a run up. Then the run
+    // is tried again halfway back to the best point so far, up to three times, and the log says
+    // so; the runs made there teach the next round's surrogate. When all four fail, the
+    // calibration ends at its best verified point.
+    std::string backed_off;
+    LabRun verified;
+    bool ran = false;
+    for (int attempt = 0; attempt < 4 && !ran; ++attempt) {
+      try {
+        verified = run(m);
+        ran = true;
+      } catch (const DemError& e) {
+        backed_off += std::string(" (") + e.what() + ": halfway back)";
+        for (const FreeParameter& p : free)
+          m.set(p.name, from_coordinate(p, 0.5 * (coordinate(p, m) + coordinate(p, best))));
+      }
     }
-    const LabRun verified = run(m);
+    if (!ran) {
+      c.log.push_back("round " + std::to_string(round) + ":" + backed_off +
+                      " no run near the surrogate's optimum went through: stopped");
+      if (o.lab.progress) o.lab.progress(c.log.back());
+      break;
+    }
+    std::string line = "round " + std::to_string(round) + ":" + backed_off;
+    for (size_t i = 0; i < free.size(); ++i)
+      line += " " + free[i].name + " " + fmt("%.4g", m.get(free[i].name));
     double worst = 0;
     for (const Response* r : fit)
       worst = std::max(worst, std::abs(z_score(*r, verified.lab.value.at(r->key()),
                                                residual_sigma(*r, o.noise, 1.0 / o.lab.seeds))));
     c.log.push_back(line + fmt(" (surrogate chi2 %.3g; verified: worst |z| %.2f)", fmin, worst));
     if (o.lab.progress) o.lab.progress(c.log.back());
-    best = m;
-    best_lab = verified.lab;
+    if (const double chi2 = verified_chi2(verified.lab); chi2 < best_chi2) {
+      best = m;
+      best_lab = verified.lab;
+      best_chi2 = chi2;
+      kept = "round " + std::to_string(round);
+    }
     if (worst < 2) {
       c.converged = true;
       break;
@@ -298,6 +339,9 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
   }
   c.final = best;
   c.final_lab = best_lab;
+  c.log.push_back("kept " + kept +
+                  fmt(" (verified chi2 %.3g over the fitted responses)", best_chi2));
+  if (o.lab.progress) o.lab.progress(c.log.back());
   std::vector<std::string> params;
   for (const FreeParameter& p : free) params.push_back(p.name);
   fill_tables(c, d, params, fit_keys);

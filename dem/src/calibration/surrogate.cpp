@@ -48,6 +48,89 @@ bool slope_prior(const std::string& key, const std::string& param, double& mean,
   return false;
 }
 
+namespace {
+
+double bend_correlation(const Eigen::MatrixXd& at, int r, const std::vector<double>& u,
+                        const std::vector<double>& length) {
+  double d2 = 0;
+  for (size_t b = 0; b < length.size(); ++b)
+    d2 += std::pow((at(r, static_cast<int>(b)) - u[b]) / length[b], 2);
+  return std::exp(-0.5 * d2);
+}
+
+}  // namespace
+
+// The Gaussian-process correction along linear-scale parameters (see calibrate.h): e are the
+// straight line's residuals at the runs (fitted minus run), noise_t one seed's noise. The
+// amplitude s^2 maximises the likelihood of e ~ N(0, s^2 C + V) (C the correlation between
+// runs, V their noise: noise_t^2 / seeds) over a grid from 1e-3 to 1e2 noise_t^2, or 0 when
+// that likelihood is no better than noise alone's.
+void Surrogate::fit_bend(Model& model, const std::vector<FreeParameter>& params,
+                         const std::vector<const LabRun*>& have, const Eigen::VectorXd& e,
+                         double noise_t) {
+  if (!(noise_t > 0)) return;
+  const int n = static_cast<int>(have.size());
+  for (int i : model.unknown) {
+    if (params[i].log_scale) continue;
+    std::vector<double> v;
+    for (const LabRun* r : have) v.push_back(coordinate(params[i], r->micro));
+    std::sort(v.begin(), v.end());
+    const auto distinct = std::unique(v.begin(), v.end(),
+                                      [](double a, double b) { return std::abs(a - b) < 1e-12; }) -
+                          v.begin();
+    if (distinct >= 3) model.bend.push_back(i), model.bend_length.push_back(params[i].step);
+  }
+  if (model.bend.empty()) return;
+  const int nb = static_cast<int>(model.bend.size());
+  model.bend_at.resize(n, nb);
+  for (int r = 0; r < n; ++r)
+    for (int b = 0; b < nb; ++b)
+      model.bend_at(r, b) = coordinate(params[model.bend[b]], have[r]->micro);
+  Eigen::MatrixXd C(n, n);
+  for (int r = 0; r < n; ++r) {
+    std::vector<double> u(nb);
+    for (int b = 0; b < nb; ++b) u[b] = model.bend_at(r, b);
+    for (int q = 0; q < n; ++q) C(q, r) = bend_correlation(model.bend_at, q, u, model.bend_length);
+  }
+  Eigen::VectorXd noise_var(n);
+  for (int r = 0; r < n; ++r) noise_var(r) = noise_t * noise_t / std::max(1, have[r]->lab.seeds);
+  // Residuals as run minus line: the correction is added to the line.
+  const Eigen::VectorXd res = -e;
+  auto neg_log_likelihood = [&](double s2, Eigen::VectorXd* weight) -> double {
+    Eigen::MatrixXd K = s2 * C;
+    K.diagonal() += noise_var;
+    const Eigen::LLT<Eigen::MatrixXd> llt(K);
+    if (llt.info() != Eigen::Success) return INFINITY;
+    const Eigen::VectorXd a = llt.solve(res);
+    if (weight) *weight = a;
+    double logdet = 0;
+    for (int r = 0; r < n; ++r) logdet += std::log(llt.matrixL()(r, r));
+    return 0.5 * res.dot(a) + logdet;
+  };
+  double best_s2 = 0, best = neg_log_likelihood(0, nullptr);
+  for (int k = -24; k <= 16; ++k) {
+    const double s2 = noise_t * noise_t * std::pow(10.0, k / 8.0);
+    const double f = neg_log_likelihood(s2, nullptr);
+    if (f < best) best = f, best_s2 = s2;
+  }
+  if (best_s2 == 0) {
+    model.bend.clear(), model.bend_length.clear();
+    return;
+  }
+  model.bend_variance = best_s2;
+  neg_log_likelihood(best_s2, &model.bend_weight);
+}
+
+double Surrogate::bend(const Model& md, const Microproperties& m) const {
+  if (md.bend.empty()) return 0;
+  std::vector<double> u(md.bend.size());
+  for (size_t b = 0; b < md.bend.size(); ++b) u[b] = coordinate(params_[md.bend[b]], m);
+  double c = 0;
+  for (int r = 0; r < md.bend_at.rows(); ++r)
+    c += bend_correlation(md.bend_at, r, u, md.bend_length) * md.bend_weight(r);
+  return md.bend_variance * c;
+}
+
 Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<FreeParameter>& params,
                          const std::vector<std::string>& keys, const Surrogate* known,
                          const SeedNoise* noise) {
@@ -128,6 +211,7 @@ Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<Free
       if (std::find(model.unknown.begin(), model.unknown.end(), static_cast<int>(i)) ==
           model.unknown.end())
         model.coef[1 + i] = fixed[i];
+    fit_bend(model, params, have, A * x - y, noise_t);
     s.models_[key] = model;
   }
   return s;
@@ -139,7 +223,7 @@ double Surrogate::predict(const std::string& key, const Microproperties& m) cons
   double y = it->second.coef[0];
   for (size_t i = 0; i < params_.size(); ++i)
     y += it->second.coef[1 + i] * coordinate(params_[i], m);
-  return untransform(key, y);
+  return untransform(key, y + bend(it->second, m));
 }
 
 double Surrogate::leverage(const std::string& key, const Microproperties& m) const {
