@@ -225,23 +225,14 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
     m.set(p.name, std::clamp(p.log_scale ? v * p.step : v + p.step, p.lo, p.hi));
     run(m);
   }
-  // The calibration ends at the verified point (the start included) whose runs fit the fitted
-  // responses best, so that it is never worse than its start: a model that nests the start (an
-  // extension at its parameter's neutral value) cannot end behind it on a surrogate's whim.
-  auto verified_chi2 = [&](const LabResult& lab) -> double {
-    double chi2 = 0;
-    for (const Response* r : fit) {
-      if (!lab.value.count(r->key())) return INFINITY;
-      const double z = z_score(*r, lab.value.at(r->key()),
-                               residual_sigma(*r, o.noise, 1.0 / std::max(1, lab.seeds)));
-      chi2 += z * z;
-    }
-    return chi2;
-  };
+  // The calibration ends at the verified point (the start included) that the last surrogate,
+  // fitted to every run, puts nearest the fitted responses (chi2 over them), so that it is never
+  // behind its start: a model that nests the start (an extension at its parameter's neutral
+  // value) cannot end worse than it on a surrogate's whim. (Chosen by its own one-seed run
+  // instead, the pick would follow that run's luck.)
   Microproperties best = initial;
   LabResult best_lab = c.initial_lab;
-  double best_chi2 = verified_chi2(c.initial_lab);
-  std::string kept = "the start";
+  std::vector<std::pair<Microproperties, LabResult>> verified_points = {{initial, c.initial_lab}};
   for (int round = 1; round <= o.max_rounds; ++round) {
     const Surrogate s = Surrogate::fit(family, free, keys, known, &o.noise);
     // Weighted least squares on the surrogate, with a weak prior towards the start (a factor
@@ -326,22 +317,36 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
                                                residual_sigma(*r, o.noise, 1.0 / o.lab.seeds))));
     c.log.push_back(line + fmt(" (surrogate chi2 %.3g; verified: worst |z| %.2f)", fmin, worst));
     if (o.lab.progress) o.lab.progress(c.log.back());
-    if (const double chi2 = verified_chi2(verified.lab); chi2 < best_chi2) {
-      best = m;
-      best_lab = verified.lab;
-      best_chi2 = chi2;
-      kept = "round " + std::to_string(round);
-    }
+    verified_points.push_back({m, verified.lab});
+    best = m;
+    best_lab = verified.lab;
     if (worst < 2) {
       c.converged = true;
       break;
     }
   }
+  {
+    const Surrogate last = Surrogate::fit(family, free, keys, known, &o.noise);
+    double best_chi2 = INFINITY;
+    size_t kept = 0;
+    for (size_t i = 0; i < verified_points.size(); ++i) {
+      double chi2 = 0;
+      for (const Response* r : fit) {
+        const double z = z_score(*r, last.predict(r->key(), verified_points[i].first),
+                                 residual_sigma(*r, o.noise, 1.0 / o.lab.seeds));
+        chi2 += z * z;
+      }
+      if (chi2 < best_chi2) best_chi2 = chi2, kept = i;
+    }
+    best = verified_points[kept].first;
+    best_lab = verified_points[kept].second;
+    c.log.push_back("kept " +
+                    (kept == 0 ? std::string("the start") : "round " + std::to_string(kept)) +
+                    fmt(" (chi2 %.3g over the fitted responses on the last surrogate)", best_chi2));
+    if (o.lab.progress) o.lab.progress(c.log.back());
+  }
   c.final = best;
   c.final_lab = best_lab;
-  c.log.push_back("kept " + kept +
-                  fmt(" (verified chi2 %.3g over the fitted responses)", best_chi2));
-  if (o.lab.progress) o.lab.progress(c.log.back());
   std::vector<std::string> params;
   for (const FreeParameter& p : free) params.push_back(p.name);
   fill_tables(c, d, params, fit_keys);
