@@ -98,7 +98,7 @@ class Surrogate {
     std::vector<double> centre;  // mean coordinate of each unknown parameter over the runs
     Eigen::MatrixXd inverse;     // (X' W X)^-1 over intercept and unknown slopes
     // The bend along linear-scale parameters (empty when none): which, their correlation
-    // lengths, the runs' coordinates along them (runs x bend), K^-1 e and the amplitude.
+    // lengths, the runs' coordinates along them (runs x bend), K^-1 res and the amplitude.
     std::vector<int> bend;
     std::vector<double> bend_length;
     Eigen::MatrixXd bend_at;
@@ -106,7 +106,7 @@ class Surrogate {
     double bend_variance = 0;
   };
   static void fit_bend(Model& model, const std::vector<FreeParameter>& params,
-                       const std::vector<const LabRun*>& have, const Eigen::VectorXd& e,
+                       const std::vector<const LabRun*>& have, const Eigen::VectorXd& res,
                        double noise_t);
   double bend(const Model& md, const Microproperties& m) const;
   std::vector<FreeParameter> params_;

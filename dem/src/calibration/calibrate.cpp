@@ -230,8 +230,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
   // behind its start: a model that nests the start (an extension at its parameter's neutral
   // value) cannot end worse than it on a surrogate's whim. (Chosen by its own one-seed run
   // instead, the pick would follow that run's luck.)
-  Microproperties best = initial;
-  LabResult best_lab = c.initial_lab;
+  Microproperties last_ran = initial;  // where the next round's optimiser starts
   std::vector<std::pair<Microproperties, LabResult>> verified_points = {{initial, c.initial_lab}};
   for (int round = 1; round <= o.max_rounds; ++round) {
     const Surrogate s = Surrogate::fit(family, free, keys, known, &o.noise);
@@ -240,7 +239,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
     // stays where it was instead of drifting.
     std::vector<double> x(free.size()), lo(free.size()), hi(free.size());
     for (size_t i = 0; i < free.size(); ++i) {
-      x[i] = coordinate(free[i], best);
+      x[i] = coordinate(free[i], last_ran);
       lo[i] = free[i].log_scale ? std::log(free[i].lo) : free[i].lo;
       hi[i] = free[i].log_scale ? std::log(free[i].hi) : free[i].hi;
       x[i] = std::clamp(x[i], lo[i], hi[i]);
@@ -286,9 +285,9 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
     for (size_t i = 0; i < free.size(); ++i) m.set(free[i].name, from_coordinate(free[i], x[i]));
     // The surrogate is linear and knows nothing of where the lab stops being physical: an
     // optimum far out (a soft spring under a heavy clump, say) may blow a run up. Then the run
-    // is tried again halfway back to the best point so far, up to three times, and the log says
-    // so; the runs made there teach the next round's surrogate. When all four fail, the
-    // calibration ends at its best verified point.
+    // is tried again halfway back to the last point that ran, up to three times, and the log
+    // says so; the runs made there teach the next round's surrogate. When all four fail, the
+    // rounds end.
     std::string backed_off;
     LabRun verified;
     bool ran = false;
@@ -299,7 +298,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
       } catch (const DemError& e) {
         backed_off += std::string(" (") + e.what() + ": halfway back)";
         for (const FreeParameter& p : free)
-          m.set(p.name, from_coordinate(p, 0.5 * (coordinate(p, m) + coordinate(p, best))));
+          m.set(p.name, from_coordinate(p, 0.5 * (coordinate(p, m) + coordinate(p, last_ran))));
       }
     }
     if (!ran) {
@@ -318,8 +317,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
     c.log.push_back(line + fmt(" (surrogate chi2 %.3g; verified: worst |z| %.2f)", fmin, worst));
     if (o.lab.progress) o.lab.progress(c.log.back());
     verified_points.push_back({m, verified.lab});
-    best = m;
-    best_lab = verified.lab;
+    last_ran = m;
     if (worst < 2) {
       c.converged = true;
       break;
@@ -338,15 +336,13 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
       }
       if (chi2 < best_chi2) best_chi2 = chi2, kept = i;
     }
-    best = verified_points[kept].first;
-    best_lab = verified_points[kept].second;
+    c.final = verified_points[kept].first;
+    c.final_lab = verified_points[kept].second;
     c.log.push_back("kept " +
                     (kept == 0 ? std::string("the start") : "round " + std::to_string(kept)) +
                     fmt(" (chi2 %.3g over the fitted responses on the last surrogate)", best_chi2));
     if (o.lab.progress) o.lab.progress(c.log.back());
   }
-  c.final = best;
-  c.final_lab = best_lab;
   std::vector<std::string> params;
   for (const FreeParameter& p : free) params.push_back(p.name);
   fill_tables(c, d, params, fit_keys);

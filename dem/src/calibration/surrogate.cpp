@@ -60,13 +60,13 @@ double bend_correlation(const Eigen::MatrixXd& at, int r, const std::vector<doub
 
 }  // namespace
 
-// The Gaussian-process correction along linear-scale parameters (see calibrate.h): e are the
-// straight line's residuals at the runs (fitted minus run), noise_t one seed's noise. The
-// amplitude s^2 maximises the likelihood of e ~ N(0, s^2 C + V) (C the correlation between
+// The Gaussian-process correction along linear-scale parameters (see calibrate.h): res are the
+// straight line's residuals at the runs (run minus line), noise_t one seed's noise. The
+// amplitude s^2 maximises the likelihood of res ~ N(0, s^2 C + V) (C the correlation between
 // runs, V their noise: noise_t^2 / seeds) over a grid from 1e-3 to 1e2 noise_t^2, or 0 when
 // that likelihood is no better than noise alone's.
 void Surrogate::fit_bend(Model& model, const std::vector<FreeParameter>& params,
-                         const std::vector<const LabRun*>& have, const Eigen::VectorXd& e,
+                         const std::vector<const LabRun*>& have, const Eigen::VectorXd& res,
                          double noise_t) {
   if (!(noise_t > 0)) return;
   const int n = static_cast<int>(have.size());
@@ -94,8 +94,6 @@ void Surrogate::fit_bend(Model& model, const std::vector<FreeParameter>& params,
   }
   Eigen::VectorXd noise_var(n);
   for (int r = 0; r < n; ++r) noise_var(r) = noise_t * noise_t / std::max(1, have[r]->lab.seeds);
-  // Residuals as run minus line: the correction is added to the line.
-  const Eigen::VectorXd res = -e;
   auto neg_log_likelihood = [&](double s2, Eigen::VectorXd* weight) -> double {
     Eigen::MatrixXd K = s2 * C;
     K.diagonal() += noise_var;
@@ -211,7 +209,7 @@ Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<Free
       if (std::find(model.unknown.begin(), model.unknown.end(), static_cast<int>(i)) ==
           model.unknown.end())
         model.coef[1 + i] = fixed[i];
-    fit_bend(model, params, have, A * x - y, noise_t);
+    fit_bend(model, params, have, y - A * x, noise_t);
     s.models_[key] = model;
   }
   return s;

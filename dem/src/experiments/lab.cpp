@@ -86,9 +86,9 @@ std::vector<int> add_box(World& w, double sx, double sy, double h, double fricti
 }
 
 std::vector<int> pour_order(const std::vector<int>& templates, int count, uint64_t seed) {
+  if (templates.empty()) return {};
   std::mt19937_64 rng(seed);
   std::vector<int> order(static_cast<size_t>(std::max(0, count))), deck = templates;
-  if (deck.empty()) return {};
   for (size_t i = 0; i < order.size(); ++i) {
     const size_t k = i % deck.size();
     if (k == 0)  // Fisher-Yates, spelled out so that the order is the same on every platform
