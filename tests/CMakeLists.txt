@@ -9,11 +9,13 @@ else()
   set(ROCKCLUMP_TEST_TIMEOUT 1200)
 endif()
 
-# rockclump_test(NAME [COST C] SOURCES...): COST starts the target's tests before cheaper ones
-# (ctest runs higher costs first, and a clean checkout has no timings of its own), so the
-# minutes-long lab tests do not run alone at the end.
+# rockclump_test(NAME [COST C] [LONG SUITES] SOURCES...): COST starts the target's tests before
+# cheaper ones (ctest runs higher costs first, and a clean checkout has no timings of its own), so
+# the minutes-long lab tests do not run alone at the end. The gtest suites named by LONG (joined
+# by ":") get the label `long`: `tools/bootstrap test` runs them with the rest, and
+# `QUICK=1 tools/bootstrap test` leaves them out (about half the suite's time on two cores).
 function(rockclump_test name)
-  cmake_parse_arguments(ARG "" "COST" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "COST;LONG" "" ${ARGN})
   if(NOT ARG_COST)
     set(ARG_COST 0)
   endif()
@@ -25,8 +27,16 @@ function(rockclump_test name)
     ROCKCLUMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROCKCLUMP_EXE="$<TARGET_FILE:rockclump>")
   add_dependencies(${name} rockclump)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES TIMEOUT ${ROCKCLUMP_TEST_TIMEOUT} COST ${ARG_COST})
+  if(ARG_LONG)
+    string(REPLACE ":" ".*:" long_filter "${ARG_LONG}.*")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "-${long_filter}"
+      PROPERTIES TIMEOUT ${ROCKCLUMP_TEST_TIMEOUT} COST ${ARG_COST})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "${long_filter}"
+      PROPERTIES TIMEOUT ${ROCKCLUMP_TEST_TIMEOUT} COST ${ARG_COST} LABELS long)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+      PROPERTIES TIMEOUT ${ROCKCLUMP_TEST_TIMEOUT} COST ${ARG_COST})
+  endif()
 endfunction()
 
 rockclump_test(test_meshio
@@ -86,7 +96,7 @@ target_include_directories(test_dem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 rockclump_test(test_experiments COST 100 dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)
 target_include_directories(test_experiments PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-rockclump_test(test_calibration COST 100 dem/test_calibration.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp
+rockclump_test(test_calibration COST 100 LONG HiddenEffect dem/test_calibration.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp
   ${PROJECT_SOURCE_DIR}/tools/src/measured_io.cpp ${PROJECT_SOURCE_DIR}/tools/src/library_builder.cpp
   ${PROJECT_SOURCE_DIR}/tools/src/calibration_jobs.cpp)
 target_include_directories(test_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tools/src

@@ -491,8 +491,9 @@ dem::Diagnosis diagnose_hidden(const std::string& change, uint64_t seed) {
   return out;
 }
 
-// A diagnosis at 40 clumps takes about 20 lab runs, 3 to 4 minutes on two cores alone
-// (docs/calibration.md has the runs); bench/bench_diagnose.sh runs larger versions. The
+// A diagnosis at 40 clumps takes about 20 lab runs, about 6 minutes on two cores alone
+// (docs/calibration.md has the runs): the HiddenEffect tests are labelled `long`, and
+// QUICK=1 tools/bootstrap test leaves them out; bench/bench_diagnose.sh runs larger versions. The
 // Hertzian truth is found by the platen test (the bed's compression curve scatters too much at
 // this size), the rolling resistance by the roll-off test.
 
@@ -511,24 +512,24 @@ void expect_heldout_gain(const dem::Diagnosis& d, const std::string& key) {
 
 }  // namespace
 
-TEST(Diagnose, WithNoHiddenChangeNothingBeatsTheBaseline) {
+TEST(HiddenEffect, WithNoHiddenChangeNothingBeatsTheBaseline) {
   const auto d = diagnose_hidden("none", 11);
   EXPECT_EQ(d.cause, "none") << describe(d);
 }
 
-TEST(Diagnose, AClumpMassFromTheMeshIsFoundAsOverlapMass) {
+TEST(HiddenEffect, AClumpMassFromTheMeshIsFoundAsOverlapMass) {
   const auto d = diagnose_hidden("overlap_mass", 12);
   EXPECT_EQ(d.cause, "overlap_mass") << describe(d);
   expect_heldout_gain(d, "material.particle_density_kg_m3");
 }
 
-TEST(Diagnose, HertzianContactsAreFoundByTheLoadCurveOfSingleClumpsBetweenPlatens) {
+TEST(HiddenEffect, HertzianContactsAreFoundByTheLoadCurveOfSingleClumpsBetweenPlatens) {
   const auto d = diagnose_hidden("hertz_mindlin", 13);
   EXPECT_EQ(d.cause, "hertz_mindlin") << describe(d);
   expect_heldout_gain(d, "platen.stiffening");
 }
 
-TEST(Diagnose, RollingResistanceIsFoundByTheRollOffTest) {
+TEST(HiddenEffect, RollingResistanceIsFoundByTheRollOffTest) {
   const auto d = diagnose_hidden("rolling_resistance", 14);
   EXPECT_EQ(d.cause, "rolling_resistance") << describe(d);
   // The run-out (how long a started clump takes to roll two sizes on) calibrates mu_r, so it is
