@@ -98,10 +98,10 @@ TEST(Surrogate, AFamilyWithOneRunBorrowsTheBaselinesSlopes) {
 // The roll-off's onset angle rises about 5 deg from mu_r 0 to 0.3 and then stays (a scan of
 // the calibration library, docs/calibration.md). Runs at 0 (the baseline's), the design's step to
 // 0.3 and an optimum at 0.6: the straight line through them, pinned by the many runs at 0,
-// misses the knee and the plateau by more than a seed's noise; the surrogate's bend along mu_r
-// follows the runs there. A response that is straight gets next to no bend: its residuals are
-// noise.
-TEST(Surrogate, AResponseThatSaturatesAlongTheRollingCoefficientIsFollowedNearItsRuns) {
+// misses the knee and the plateau by more than a seed's noise; the surrogate's bend along mu_r,
+// when asked for, follows the runs there. A response that is straight gets next to no bend: its
+// residuals are noise.
+TEST(Surrogate, WithTheBendAResponseThatSaturatesAlongTheRollingCoefficientIsFollowedNearItsRuns) {
   const std::string key = "roll-off.angle_deg";
   auto angle = [](double mu) { return 36 + 5 * std::min(mu / 0.3, 1.0); };
   const double mus[] = {0, 0, 0, 0, 0, 0, 0, 0, 0.3, 0.6};
@@ -118,7 +118,7 @@ TEST(Surrogate, AResponseThatSaturatesAlongTheRollingCoefficientIsFollowedNearIt
   const std::vector<dem::FreeParameter> p = {dem::free_parameter("rolling_friction")};
   const dem::SeedNoise noise = {{key, 0.5}};
   const auto line = dem::Surrogate::fit(bent, p, {key}, nullptr);  // no noise known: a line
-  const auto s = dem::Surrogate::fit(bent, p, {key}, nullptr, &noise);
+  const auto s = dem::Surrogate::fit(bent, p, {key}, nullptr, &noise, true);
   dem::Microproperties m;
   m.rolling_friction = 0.3;
   EXPECT_GT(angle(0.3) - line.predict(key, m), 1.5);  // below the knee
@@ -128,8 +128,12 @@ TEST(Surrogate, AResponseThatSaturatesAlongTheRollingCoefficientIsFollowedNearIt
   EXPECT_NEAR(s.predict(key, m), angle(0.6), 0.3);
   m.rolling_friction = 0;
   EXPECT_NEAR(s.predict(key, m), angle(0), 0.25);
+  // Without asking for the bend, the surrogate is the straight line.
+  const auto off = dem::Surrogate::fit(bent, p, {key}, nullptr, &noise);
+  m.rolling_friction = 0.3;
+  EXPECT_GT(angle(0.3) - off.predict(key, m), 1.5);
   const auto line_s = dem::Surrogate::fit(straight, p, {key}, nullptr);
-  const auto bend_s = dem::Surrogate::fit(straight, p, {key}, nullptr, &noise);
+  const auto bend_s = dem::Surrogate::fit(straight, p, {key}, nullptr, &noise, true);
   for (double mu : {0.0, 0.3, 0.6}) {
     m.rolling_friction = mu;
     EXPECT_NEAR(bend_s.predict(key, m), line_s.predict(key, m), 0.1) << mu;

@@ -24,7 +24,7 @@ Runner add_calibrate(CLI::App& app) {
   struct Args {
     std::string measured, library, out, method = "both", extend;
     int particles = -1, seeds = 1, jobs = 2, rounds = 3;
-    bool json = false, no_size_correction = false;
+    bool json = false, no_size_correction = false, surrogate_bend = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("calibrate", "Calibrate microproperties to measured data");
@@ -40,6 +40,9 @@ Runner add_calibrate(CLI::App& app) {
   c->add_option("--extend", a->extend, "calibrate the baseline with this extension applied");
   c->add_flag("--no-size-correction", a->no_size_correction,
               "do not correct the reduced box's bulk density to the measured data's size");
+  c->add_flag(
+      "--surrogate-bend", a->surrogate_bend,
+      "the joint fit's surrogate bends along mu_r (off: it scored worse, docs/calibration.md)");
   c->add_flag("--json", a->json, "print the tables as JSON");
   c->add_option("-o,--out", a->out, "properties file to write")->required();
   return [a]() -> int {
@@ -55,6 +58,7 @@ Runner add_calibrate(CLI::App& app) {
     o.lab.seeds = a->seeds;
     o.lab.jobs = a->jobs;
     o.max_rounds = a->rounds;
+    o.surrogate_bend = a->surrogate_bend;
     o.lab.progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
     const dem::Extension* ext = nullptr;
     if (!a->extend.empty()) {

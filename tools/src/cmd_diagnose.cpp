@@ -22,7 +22,7 @@ Runner add_diagnose(CLI::App& app) {
     std::string measured, library, out;
     int particles = -1, seeds = 1, noise_seeds = 3, jobs = 2;
     std::vector<std::string> candidates;
-    bool json = false, no_size_correction = false;
+    bool json = false, no_size_correction = false, surrogate_bend = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c =
@@ -37,6 +37,9 @@ Runner add_diagnose(CLI::App& app) {
   c->add_option("--jobs", a->jobs, "tests run side by side (default 2)");
   c->add_flag("--no-size-correction", a->no_size_correction,
               "do not correct the reduced box's bulk density to the measured data's size");
+  c->add_flag(
+      "--surrogate-bend", a->surrogate_bend,
+      "the joint fit's surrogate bends along mu_r (off: it scored worse, docs/calibration.md)");
   c->add_flag("--json", a->json, "print the diagnosis as JSON");
   c->add_option("-o,--out", a->out, "also write the diagnosis JSON here");
   return [a]() -> int {
@@ -58,6 +61,7 @@ Runner add_diagnose(CLI::App& app) {
     o.lab.jobs = a->jobs;
     o.noise_seeds = a->noise_seeds;
     o.candidates = a->candidates;
+    o.surrogate_bend = a->surrogate_bend;
     o.lab.progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
     try {
       const nlohmann::json sc =

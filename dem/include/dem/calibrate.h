@@ -71,11 +71,13 @@ bool slope_prior(const std::string& key, const std::string& param, double& mean,
 // Along a parameter taken in its own units (log_scale false: the rolling coefficient mu_r) a
 // response may bend, and a straight line does not follow it: from mu_r 0 to 0.3 the roll-off's
 // onset angle rises 5 deg and then stays, while its run-out stays and then rises
-// (docs/calibration.md). Once the runs hold three or more values of such a parameter, the
-// prediction adds a smooth correction along it: a Gaussian process fitted to the residuals of
-// the straight line (squared-exponential, correlation length the parameter's step, each run's
-// noise its seed noise over its seeds, the amplitude by maximum likelihood, so zero when the
-// residuals are noise alone). Slopes and leverage are the straight line's.
+// (docs/calibration.md). With `bend`, once the runs hold three or more values of such a
+// parameter, the prediction adds a smooth correction along it: a Gaussian process fitted to the
+// residuals of the straight line (squared-exponential, correlation length the parameter's step,
+// each run's noise its seed noise over its seeds, the amplitude by maximum likelihood, so zero
+// when the residuals are noise alone). Slopes and leverage are the straight line's. The bend is
+// off by default: in the rolling hidden-effect case it follows the lab but scored worse than the
+// straight line at both hidden seeds tried (docs/calibration.md).
 class Surrogate {
  public:
   // Inputs: runs, parameters, response keys; `known` (may be null): a surrogate whose slopes
@@ -85,7 +87,7 @@ class Surrogate {
   // prior for that response). Throws DemError when no run measured a key.
   static Surrogate fit(const std::vector<LabRun>& runs, const std::vector<FreeParameter>& params,
                        const std::vector<std::string>& keys, const Surrogate* known,
-                       const SeedNoise* noise = nullptr);
+                       const SeedNoise* noise = nullptr, bool bend = false);
   double predict(const std::string& key, const Microproperties& m) const;
   double leverage(const std::string& key, const Microproperties& m) const;
   // d(transformed response)/d(coordinate) for a parameter, 0 when unknown.
@@ -115,8 +117,9 @@ class Surrogate {
 
 struct CalibrationOptions {
   LabOptions lab;
-  int max_rounds = 3;  // stepwise: passes over the order; joint: verified optima
-  SeedNoise noise;     // may be empty (then only the measurement uncertainty counts)
+  int max_rounds = 3;           // stepwise: passes over the order; joint: verified optima
+  SeedNoise noise;              // may be empty (then only the measurement uncertainty counts)
+  bool surrogate_bend = false;  // joint: the surrogate's bend along mu_r (Surrogate::fit)
 };
 
 // One row of the study's Table 2 (microproperties) or Table 3 (responses).

@@ -90,7 +90,8 @@ struct DiagnoseOptions {
   LabOptions lab;
   int noise_seeds = 3;  // the study's start is run with this many seeds for the noise
   double decisive = 10;
-  int max_rounds = 3;  // verified optima per model's calibration (CalibrationOptions)
+  int max_rounds = 3;           // verified optima per model's calibration (CalibrationOptions)
+  bool surrogate_bend = false;  // CalibrationOptions::surrogate_bend, also in the scoring
   // Lab runs made before with the same lab options (e.g. by the study's calibration): each
   // model's surrogate also fits those of its family, so fewer new runs are needed. Runs that
   // lack one of the measured responses are not used.

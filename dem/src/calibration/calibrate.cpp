@@ -233,7 +233,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
   Microproperties last_ran = initial;  // where the next round's optimiser starts
   std::vector<std::pair<Microproperties, LabResult>> verified_points = {{initial, c.initial_lab}};
   for (int round = 1; round <= o.max_rounds; ++round) {
-    const Surrogate s = Surrogate::fit(family, free, keys, known, &o.noise);
+    const Surrogate s = Surrogate::fit(family, free, keys, known, &o.noise, o.surrogate_bend);
     // Weighted least squares on the surrogate, with a weak prior towards the start (a factor
     // of e^1.5 in log parameters, 0.5 in linear ones) so that a parameter no response pins
     // stays where it was instead of drifting.
@@ -324,7 +324,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
     }
   }
   {
-    const Surrogate last = Surrogate::fit(family, free, keys, known, &o.noise);
+    const Surrogate last = Surrogate::fit(family, free, keys, known, &o.noise, o.surrogate_bend);
     double best_chi2 = INFINITY;
     size_t kept = 0;
     for (size_t i = 0; i < verified_points.size(); ++i) {

@@ -53,12 +53,12 @@ int counted(const ModelFit& f) {
 // parameters' covariance from the fitted responses (Jf their slopes on the surrogate, W their
 // weights, P the calibration's prior) and J the response's slopes.
 void evaluate(ModelFit& f, const std::vector<LabRun>& family, const Surrogate* known,
-              const MeasuredData& d, const SeedNoise& noise) {
+              const MeasuredData& d, const SeedNoise& noise, bool bend) {
   std::vector<FreeParameter> free;
   for (const auto& n : f.free) free.push_back(free_parameter(n));
   std::vector<std::string> keys;
   for (const Response& r : d.responses) keys.push_back(r.key());
-  const Surrogate s = Surrogate::fit(family, free, keys, known, &noise);
+  const Surrogate s = Surrogate::fit(family, free, keys, known, &noise, bend);
   // Relative sigma for responses modelled in log.
   auto scale = [](const Response& r) { return log_response(r.key()) ? std::abs(r.value) : 1.0; };
   std::map<std::string, double> sigma_t;
@@ -209,6 +209,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
   CalibrationOptions co;
   co.lab = o.lab;
   co.max_rounds = o.max_rounds;
+  co.surrogate_bend = o.surrogate_bend;
   co.noise = out.noise;
   say("calibrating the baseline");
   std::vector<LabRun> runs;
@@ -258,7 +259,7 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     if (dof > 0) out.noise[k] = std::sqrt(ss / dof) * t_scale(v0);
   }
   co.noise = out.noise;
-  evaluate(out.baseline, base_runs, nullptr, d, out.noise);
+  evaluate(out.baseline, base_runs, nullptr, d, out.noise, o.surrogate_bend);
 
   // d. Every candidate extension, re-calibrated from the baseline's values.
   for (const Extension& e : extension_registry()) {
@@ -285,7 +286,8 @@ Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const Di
     f.free = names;
     f.fit_keys = fit_keys;
     f.converged = c.converged;
-    evaluate(f, family_of(runs, c.final, names), same ? nullptr : &base_surrogate, d, out.noise);
+    evaluate(f, family_of(runs, c.final, names), same ? nullptr : &base_surrogate, d, out.noise,
+             o.surrogate_bend);
     out.candidates.push_back(f);
   }
 

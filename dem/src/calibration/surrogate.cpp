@@ -131,7 +131,7 @@ double Surrogate::bend(const Model& md, const Microproperties& m) const {
 
 Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<FreeParameter>& params,
                          const std::vector<std::string>& keys, const Surrogate* known,
-                         const SeedNoise* noise) {
+                         const SeedNoise* noise, bool bend) {
   Surrogate s;
   s.params_ = params;
   for (const std::string& key : keys) {
@@ -209,7 +209,7 @@ Surrogate Surrogate::fit(const std::vector<LabRun>& runs, const std::vector<Free
       if (std::find(model.unknown.begin(), model.unknown.end(), static_cast<int>(i)) ==
           model.unknown.end())
         model.coef[1 + i] = fixed[i];
-    fit_bend(model, params, have, y - A * x, noise_t);
+    if (bend) fit_bend(model, params, have, y - A * x, noise_t);
     s.models_[key] = model;
   }
   return s;
