@@ -67,7 +67,8 @@ TEST(BadInputs, EveryBrokenInputOfEveryReaderGetsItsOneDocumentedErrorLineAndExi
 }
 
 // The main job checks what it is given before it writes anything.
-TEST(BadInputs, RunRefusesBadMeasuredDataOrAnOutputFolderItCannotMakeBeforeWritingAnything) {
+TEST(BadInputs,
+     RunRefusesBadMeasuredDataABadSampleSizeOrAnOutputFolderItCannotMakeBeforeWritingAnything) {
   testshapes::TempDir d;
   const std::string out = d.file("out");
   const std::string measured = kCorpus + "bad_inputs/measured/porosity_above_one.json";
@@ -77,6 +78,14 @@ TEST(BadInputs, RunRefusesBadMeasuredDataOrAnOutputFolderItCannotMakeBeforeWriti
                        ": /tests/fill/porosity/value: a porosity must be between 0 and 1 "
                        "(docs/calibration.md)\n");
   EXPECT_FALSE(std::filesystem::exists(out));
+  // A negative sample size (0 is the study's full containers).
+  for (const char* option : {"--particles", "--experiment-particles"}) {
+    r = testshapes::run_rockclump("run " + std::string(option) + " -5 -o '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err,
+              "error: " + std::string(option) + ": must be 0 (full size) or more (e.g. 40)\n");
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
   // A folder below a file cannot be made, even by root.
   const std::string file = d.write("a_file", "x");
   r = testshapes::run_rockclump("run -o '" + file + "/out'");

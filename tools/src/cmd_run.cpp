@@ -155,7 +155,7 @@ Runner add_run(CLI::App& app) {
     std::string scans = ROCKCLUMP_DEFAULT_SCANS, measured = ROCKCLUMP_DEFAULT_MEASURED,
                 out = "rockclump-out", unit = "mm";
     bool quick = false;
-    int jobs = 0;
+    int jobs = 0, particles = 0, experiment_particles = 0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("run", "The main job: scans to clump library and report");
@@ -166,9 +166,21 @@ Runner add_run(CLI::App& app) {
   sub->add_option("-o,--out", a->out, "output folder (default rockclump-out)");
   sub->add_option("--unit", a->unit, "unit of the scans: mm, cm or m (default mm)");
   sub->add_flag("--quick", a->quick, "reduced particle counts for a quick look (minutes)");
+  CLI::Option* particles =
+      sub->add_option("--particles", a->particles,
+                      "clumps per test in the calibration and diagnosis (default 40, --quick 20; "
+                      "0: the study's full containers, days on 2 cores)");
+  CLI::Option* experiment_particles = sub->add_option(
+      "--experiment-particles", a->experiment_particles,
+      "clumps per lab test with the calibrated properties (default 120, --quick 30; "
+      "0: full size)");
   sub->add_option("-j,--jobs", a->jobs, "parallel jobs (default: all cores)");
-  return [a]() -> int {
+  return [a, particles, experiment_particles]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
+    if (a->particles < 0 || a->experiment_particles < 0)
+      return print_error(a->particles < 0 ? "--particles" : "--experiment-particles",
+                         "must be 0 (full size) or more", "e.g. 40"),
+             kExitBadInput;
     const int jobs = a->jobs > 0 ? a->jobs : static_cast<int>(tbb::info::default_concurrency());
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, jobs);
     meshio::Unit unit;
@@ -197,7 +209,9 @@ Runner add_run(CLI::App& app) {
                          "check permissions"),
              kExitBadInput;
     const Stamps stamps{out / ".stamps"};
-    const Sizes sizes = a->quick ? kQuick : kFull;
+    Sizes sizes = a->quick ? kQuick : kFull;
+    if (particles->count()) sizes.lab_particles = a->particles;
+    if (experiment_particles->count()) sizes.experiment_particles = a->experiment_particles;
     std::string inputs = a->unit;
     for (const auto& f : files) inputs += "\n" + f + " " + hex_digits(file_fingerprint(f));
     const std::vector<int> Ns = {10, 35, 75};

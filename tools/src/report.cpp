@@ -559,9 +559,14 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
     << inspect.size() << " scans; particle density " << lib.particle_density_kg_m3
     << " kg/m<sup>3</sup>.</p>\n";
   if (!run.is_null()) {
-    h << "<p>Lab tests: about " << run.value("lab_particles", 0)
-      << " clumps per test in the calibration and the diagnosis ("
-      << run.value("calibration_rounds", 0) << " rounds), " << run.value("experiment_particles", 0)
+    // 0 clumps: the study's full-size containers.
+    auto clumps = [](int n) {
+      return n == 0 ? std::string("full-size containers")
+                    : "about " + std::to_string(n) + " clumps";
+    };
+    h << "<p>Lab tests: " << clumps(run.value("lab_particles", 0))
+      << " per test in the calibration and the diagnosis (" << run.value("calibration_rounds", 0)
+      << " rounds), " << clumps(run.value("experiment_particles", 0))
       << " in the lab tests with the calibrated properties; the study's containers held "
          "thousands, and a test at full size takes hours (<code>rockclump experiment</code> "
          "without <code>--particles</code>).</p>\n";
