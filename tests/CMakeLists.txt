@@ -2,11 +2,13 @@
 # meshio/load_mesh.h, ...). Real scans are read from ../shared/scans, never copied.
 set(ROCKCLUMP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder beside the checkout")
 include(GoogleTest)
-# Seconds per test; the sanitized build runs a few times slower.
+# Seconds per test, a guard against a hang; the sanitized build runs a few times slower. The
+# longest tests (the diagnoses) took 560 to 960 s at ctest -j 2 on 2026-12-20, so 1800 leaves
+# room for a slower machine.
 if(ROCKCLUMP_SANITIZE)
-  set(ROCKCLUMP_TEST_TIMEOUT 3000)
+  set(ROCKCLUMP_TEST_TIMEOUT 3600)
 else()
-  set(ROCKCLUMP_TEST_TIMEOUT 1200)
+  set(ROCKCLUMP_TEST_TIMEOUT 1800)
 endif()
 
 # rockclump_test(NAME [COST C] [LONG SUITES] SOURCES...): COST starts the target's tests before
