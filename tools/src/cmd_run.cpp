@@ -1,6 +1,6 @@
-// rockclump run [SCANS_DIR] [--measured M] [-o OUT] [--unit U] [--quick] [-j J]: scans to a
-// report. Stages (each skipped when its outputs are up to date with its inputs, so an
-// interrupted run resumes at the stage it was in):
+// rockclump run [SCANS_DIR] [--measured M] [-o OUT] [--unit U] [--quick] [--particles N]
+// [--experiment-particles N] [-j J]: scans to a report. Stages (each skipped when its outputs
+// are up to date with its inputs, so an interrupted run resumes at the stage it was in):
 //   1 inspect      OUT/inspect.json         every scan checked and measured; bad scans reported
 //   2 library      OUT/library.json         10, 35 and 75-sphere clumps of every good scan
 //   3 exports      OUT/exports/<engine>_n<N>/ LIGGGHTS, LAMMPS, Yade, PFC3D (N = 10), VTK (all N)
