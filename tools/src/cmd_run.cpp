@@ -169,7 +169,7 @@ Runner add_run(CLI::App& app) {
   CLI::Option* particles =
       sub->add_option("--particles", a->particles,
                       "clumps per test in the calibration and diagnosis (default 40, --quick 20; "
-                      "0: the study's full containers, days on 2 cores)");
+                      "0: the study's full containers, a day or more on 2 cores)");
   CLI::Option* experiment_particles = sub->add_option(
       "--experiment-particles", a->experiment_particles,
       "clumps per lab test with the calibrated properties (default 120, --quick 30; "
