@@ -178,6 +178,22 @@ CalibrationResult calibrate_stepwise(const clumplib::Library& lib, const Measure
   return c;
 }
 
+namespace {
+
+// Adds to `sum`, one response after another, the squared z-scores of the fitted responses as
+// the surrogate predicts them at m (the joint fit's objective without its prior, and the measure
+// its final point is chosen by).
+void add_surrogate_chi2(double& sum, const Surrogate& s, const std::vector<const Response*>& fit,
+                        const Microproperties& m, const CalibrationOptions& o) {
+  for (const Response* r : fit) {
+    const double z =
+        z_score(*r, s.predict(r->key(), m), residual_sigma(*r, o.noise, 1.0 / o.lab.seeds));
+    sum += z * z;
+  }
+}
+
+}  // namespace
+
 CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredData& d,
                                   const Microproperties& initial,
                                   const std::vector<FreeParameter>& free,
@@ -262,11 +278,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
         const double du = (u[i] - coordinate(p, *k.start)) / prior;
         f += du * du;
       }
-      for (const Response* r : *k.fit) {
-        const double z = z_score(*r, k.s->predict(r->key(), m),
-                                 residual_sigma(*r, k.o->noise, 1.0 / k.o->lab.seeds));
-        f += z * z;
-      }
+      add_surrogate_chi2(f, *k.s, *k.fit, m, *k.o);
       return f;
     };
     nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(free.size()));
@@ -329,11 +341,7 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
     size_t kept = 0;
     for (size_t i = 0; i < verified_points.size(); ++i) {
       double chi2 = 0;
-      for (const Response* r : fit) {
-        const double z = z_score(*r, last.predict(r->key(), verified_points[i].first),
-                                 residual_sigma(*r, o.noise, 1.0 / o.lab.seeds));
-        chi2 += z * z;
-      }
+      add_surrogate_chi2(chi2, last, fit, verified_points[i].first, o);
       if (chi2 < best_chi2) best_chi2 = chi2, kept = i;
     }
     c.final = verified_points[kept].first;
