@@ -17,10 +17,9 @@ add_library(shapefit STATIC
   src/union_mesh.cpp
   src/make_template.cpp
   src/vdb.cpp)
-# The fit's objective is most of a fit's time. CGAL's target gives every source here
-# -frounding-math (its interval arithmetic changes the rounding mode), and with it and errno
-# from sqrt, the objective's distance loops do not vectorise; it calls no CGAL and nothing reads
-# errno, so its own source is compiled without both: the same results to the bit, 10 % faster.
+# The fit's objective is most of a fit's time, and its distance loops vectorise only without
+# -frounding-math (which CGAL's target gives every source here) and without errno from sqrt.
+# It calls no CGAL and nothing reads errno: the same results to the bit, about 10 % faster.
 set_source_files_properties(src/surface_objective.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fno-rounding-math")
 target_include_directories(shapefit PUBLIC include PRIVATE src)
