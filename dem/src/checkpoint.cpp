@@ -84,8 +84,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     w.vec(b.torque);
     w.put(static_cast<int64_t>(b.first_sphere));
     w.put(static_cast<int64_t>(b.sphere_count));
-    w.put(static_cast<uint8_t>(b.fixed));
-    w.vec(b.fixed_omega);
+    w.put(static_cast<uint8_t>(s.fixed[i]));
+    w.vec(s.fixed_omega_rad_s[i]);
     w.put(static_cast<uint8_t>(s.active[i]));
   }
   w.put(static_cast<uint64_t>(s.pair_history.size()));
@@ -131,6 +131,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   const uint64_t nb = r.count(b.size() / 64);
   s.bodies.resize(nb);
   s.active.resize(nb);
+  s.fixed.resize(nb);
+  s.fixed_omega_rad_s.resize(nb);
   for (uint64_t i = 0; i < nb; ++i) {
     Body& x = s.bodies[i];
     x.mass_kg = r.get<double>();
@@ -143,8 +145,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     x.torque = r.vec();
     x.first_sphere = static_cast<int>(r.get<int64_t>());
     x.sphere_count = static_cast<int>(r.get<int64_t>());
-    x.fixed = r.get<uint8_t>() != 0;
-    x.fixed_omega = r.vec();
+    s.fixed[i] = static_cast<char>(r.get<uint8_t>() != 0);
+    s.fixed_omega_rad_s[i] = r.vec();
     s.active[i] = static_cast<char>(r.get<uint8_t>());
   }
   const uint64_t np = r.count(b.size() / 24);

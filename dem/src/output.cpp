@@ -23,7 +23,7 @@ void append_rows(std::FILE* f, const World& w) {
   for (size_t b = 0; b < w.bodies().size(); ++b) {
     if (!w.body_active(static_cast<int>(b))) continue;
     const Body& body = w.bodies()[b];
-    const Eigen::Vector3d om = body.omega();
+    const Eigen::Vector3d om = w.body_omega(static_cast<int>(b));
     const Eigen::Quaterniond q = w.own_orientation(static_cast<int>(b));
     std::fprintf(
         f,

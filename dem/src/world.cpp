@@ -105,8 +105,10 @@ inline void rotate_about(Eigen::Quaterniond& q, Eigen::Vector3d& Lb, const Eigen
 
 }  // namespace
 
+// The passes over the bodies stream it: three cache lines (see the struct).
+static_assert(sizeof(Body) == 192);
+
 Eigen::Vector3d Body::omega() const {
-  if (fixed) return fixed_omega;
   const Eigen::Vector3d& I = principal_moments_kgm2;
   if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) return L / I[0];
   const Eigen::Matrix3d R = q.toRotationMatrix();
@@ -114,8 +116,12 @@ Eigen::Vector3d Body::omega() const {
   return R * Lb.cwiseQuotient(principal_moments_kgm2);
 }
 
+Eigen::Vector3d World::body_omega(int id) const {
+  const size_t i = body_at_[id];
+  return fixed_[i] ? fixed_omega_[i] : bodies_[i].omega();
+}
+
 double Body::kinetic_energy_J() const {
-  if (fixed) return 0;
   const Eigen::Vector3d Lb = q.toRotationMatrix().transpose() * L;
   return 0.5 * mass_kg * v.squaredNorm() +
          0.5 * Lb.cwiseProduct(Lb).cwiseQuotient(principal_moments_kgm2).sum();
@@ -142,8 +148,6 @@ int World::add_body(const BodySpec& s) {
   f.own_origin_principal = -(A.transpose() * s.mass.centre_of_mass_m);
   b.x = s.position_m + s.orientation * s.mass.centre_of_mass_m;
   b.v = s.velocity_m_s;
-  b.fixed = s.fixed;
-  b.fixed_omega = s.angular_velocity_rad_s;
   const Eigen::Matrix3d R = b.q.toRotationMatrix();
   b.L = R * b.principal_moments_kgm2.cwiseProduct(R.transpose() * s.angular_velocity_rad_s);
   b.first_sphere = static_cast<int>(local_.size());
@@ -164,6 +168,8 @@ int World::add_body(const BodySpec& s) {
   bodies_.push_back(b);
   frames_.push_back(f);
   active_.push_back(1);
+  fixed_.push_back(s.fixed);
+  fixed_omega_.push_back(s.angular_velocity_rad_s);
   body_id_.push_back(id);
   body_at_.push_back(index);
   pos_.resize(local_.size());
@@ -181,7 +187,8 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
   const size_t nb = bodies_.size(), ns = local_.size();
   std::vector<Body> bodies(nb);
   std::vector<BodyFrame> frames(nb);
-  std::vector<char> active(nb), lone(lone_.size() == nb ? nb : 0);
+  std::vector<char> active(nb), fixed(nb), lone(lone_.size() == nb ? nb : 0);
+  std::vector<Eigen::Vector3d> fixed_omega(nb);
   std::vector<int> body_id(nb), sphere_id(ns), sphere_body(ns), old_to_new(ns);
   std::vector<Eigen::Vector3d> local(ns), pos(ns), at_build(pos_at_build_.size() == ns ? ns : 0);
   std::vector<double> radius(ns);
@@ -191,6 +198,7 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
     bodies[p] = bodies_[o];
     frames[p] = frames_[o];
     active[p] = active_[o];
+    fixed[p] = fixed_[o], fixed_omega[p] = fixed_omega_[o];
     if (!lone.empty()) lone[p] = lone_[o];
     body_id[p] = body_id_[o];
     bodies[p].first_sphere = k;
@@ -203,6 +211,7 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
     }
   }
   bodies_.swap(bodies), frames_.swap(frames), active_.swap(active), body_id_.swap(body_id);
+  fixed_.swap(fixed), fixed_omega_.swap(fixed_omega);
   if (!lone.empty()) lone_.swap(lone);
   local_.swap(local), pos_.swap(pos), radius_.swap(radius), sphere_id_.swap(sphere_id);
   sphere_body_.swap(sphere_body);
@@ -259,7 +268,7 @@ double World::critical_time_step_s() const {
   if (!(k > 0)) return INFINITY;
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const Body& b = bodies_[i];
-    if (b.fixed || !active_[i]) continue;
+    if (fixed_[i] || !active_[i]) continue;
     // Rotation makes a clump lighter at its rim: m_eff = min(m, I_min / r_bound^2).
     const double m_eff =
         std::min(b.mass_kg,
@@ -272,7 +281,7 @@ double World::critical_time_step_s() const {
 
 void World::start() {
   energy_started_ = false;
-  has_fixed_ = std::any_of(bodies_.begin(), bodies_.end(), [](const Body& b) { return b.fixed; });
+  has_fixed_ = std::any_of(fixed_.begin(), fixed_.end(), [](char f) { return f != 0; });
   classify_bodies();
   prepare();
   compute_forces();
@@ -451,10 +460,10 @@ void World::rebuild_neighbours() {
   slot_x_.resize(spatial ? slots : 0);
   for (int a = 0; a < slots; ++a) {
     const int k = slot_sphere_[a];
-    const Body& b = bodies_[sphere_body_[k]];
+    const int bi = sphere_body_[k];
     sphere_slot_[k] = a;
     if (spatial) slot_x_[a][3] = radius_[k];
-    slot_const_[a] = {radius_[k], b.fixed ? 0.0 : 1.0 / b.mass_kg, spatial ? a : sphere_body_[k]};
+    slot_const_[a] = {radius_[k], fixed_[bi] ? 0.0 : 1.0 / bodies_[bi].mass_kg, spatial ? a : bi};
   }
   for (Pair& p : pairs_) p.a = sphere_slot_[p.i], p.b = sphere_slot_[p.j];
   // In slot order, so the pass walks the slots forward.
@@ -523,7 +532,7 @@ void World::build_wall_list(size_t wi) {
   L.tri_begin.push_back(0);
   for (const int k : slot_sphere_) {  // active spheres, in slot order
     const int b = sphere_body_[k];
-    if (bodies_[b].fixed) continue;
+    if (fixed_[b]) continue;
     const Eigen::Vector3d& x = pos_[k];
     const double reach = radius_[k] + skin_;
     bool near = false;
@@ -561,7 +570,7 @@ void World::load_body(size_t i, const Eigen::Vector3d* omega) {
   Body& b = bodies_[i];
   b.force = b.mass_kg * settings_.gravity_m_s2;
   b.torque.setZero();
-  const Eigen::Vector3d w = omega ? *omega : b.omega();
+  const Eigen::Vector3d w = omega ? *omega : fixed_[i] ? fixed_omega_[i] : b.omega();
   if (!spatial_slots_) {
     kin_[i] = {b.x, b.v, w};
     return;
@@ -656,7 +665,7 @@ bool World::close_body(size_t i, double kick_s) {
       slot_torque_[a].setZero();
     }
   }
-  if (kick_s == 0 || !active_[i] || b.fixed) return true;
+  if (kick_s == 0 || !active_[i] || fixed_[i]) return true;
   b.v += kick_s * b.force / b.mass_kg;
   b.L += kick_s * b.torque;
   return b.x.allFinite() && b.v.allFinite() && b.L.allFinite();
@@ -666,7 +675,7 @@ void World::throw_non_finite() const {
   for (size_t id = 0; id < bodies_.size(); ++id) {  // the first one, whatever the threads
     const size_t i = body_at_[id];
     const Body& b = bodies_[i];
-    if (active_[i] && !b.fixed && (!b.x.allFinite() || !b.v.allFinite() || !b.L.allFinite())) {
+    if (active_[i] && !fixed_[i] && (!b.x.allFinite() || !b.v.allFinite() || !b.L.allFinite())) {
       std::ostringstream m;
       m << "body " << id << " has a non-finite position or velocity at t = " << time_ << " s";
       throw DemError(m.str(),
@@ -914,7 +923,7 @@ void World::add_wall_contacts() {
       const int b = sphere_body_[k];
       // A list holds only active bodies that move under forces (a body removed or loaded
       // rebuilds it): the check that reads the body, a cache miss per sphere, is for no list.
-      if (!list && (!active_[b] || bodies_[b].fixed)) continue;
+      if (!list && (!active_[b] || fixed_[b])) continue;
       // What the contact needs of its sphere and body is in the sphere's slot (a list is in slot
       // order, so in a dense packing these are near each other), and its force goes there.
       const int a = sphere_slot_[k];
@@ -1072,12 +1081,12 @@ double World::drift_body(size_t i) {
     load_body(i, &omega);
     return (pos_[k] - pos_at_build_[k]).squaredNorm();
   }
-  if (active_[i] && b.fixed) {
+  if (active_[i] && fixed_[i]) {
     b.x += b.v * dt_;
-    const double ang = b.fixed_omega.norm() * dt_;
+    const Eigen::Vector3d& w = fixed_omega_[i];
+    const double ang = w.norm() * dt_;
     if (ang > 0)
-      b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, b.fixed_omega.normalized())) * b.q)
-                .normalized();
+      b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, w.normalized())) * b.q).normalized();
   } else if (active_[i]) {
     // Velocity Verlet: half kick, drift, (forces), half kick. Rotation: the free-body
     // splitting over dt between the torque half kicks conserves |L| exactly and the energy to
@@ -1178,10 +1187,10 @@ void World::step_once(bool more_follow) {  // (its callers have started the worl
   // Work done on the others by bodies moving with a prescribed velocity.
   for (size_t i = 0; i < bodies_.size() && has_fixed_; ++i) {
     const Body& b = bodies_[i];
-    if (active_[i] && b.fixed)
-      work_in_J_ -=
-          ((b.force - b.mass_kg * settings_.gravity_m_s2).dot(b.v) + b.torque.dot(b.fixed_omega)) *
-          dt_;
+    if (active_[i] && fixed_[i])
+      work_in_J_ -= ((b.force - b.mass_kg * settings_.gravity_m_s2).dot(b.v) +
+                     b.torque.dot(fixed_omega_[i])) *
+                    dt_;
   }
   if (energy_step()) check_energy();
 }
@@ -1189,7 +1198,7 @@ void World::step_once(bool more_follow) {  // (its callers have started the worl
 double World::potential_energy_J() const {
   double e = 0;
   for (size_t i = 0; i < bodies_.size(); ++i)
-    if (active_[i] && !bodies_[i].fixed)
+    if (active_[i] && !fixed_[i])
       e -= bodies_[i].mass_kg * settings_.gravity_m_s2.dot(bodies_[i].x);
   return e;
 }
@@ -1219,13 +1228,13 @@ void World::check_energy() {
     // starting kinetic energy, so a bed at rest does not trip on rounding.
     double lift = 0;
     for (size_t i = 0; i < bodies_.size(); ++i)
-      if (active_[i] && !bodies_[i].fixed)
+      if (active_[i] && !fixed_[i])
         lift += bodies_[i].mass_kg * settings_.gravity_m_s2.norm() * frames_[i].bounding_radius_m;
     // And, with no gravity and nothing moving, a level far below any real motion (the energy
     // of moving a body by a millionth of its size per step) but above rounding.
     double still = 0;
     for (size_t i = 0; i < bodies_.size(); ++i)
-      if (active_[i] && !bodies_[i].fixed)
+      if (active_[i] && !fixed_[i])
         still += bodies_[i].mass_kg * std::pow(1e-6 * frames_[i].bounding_radius_m / dt_, 2);
     energy_floor_J_ = 1e-3 * (lift + ke) + still + 1e-300;
     energy_start_J_ = ke + pe;
@@ -1254,7 +1263,7 @@ void World::run_until(double t_s) {
 double World::kinetic_energy_J() const {
   double e = 0;
   for (size_t i = 0; i < bodies_.size(); ++i)
-    if (active_[i]) e += bodies_[i].kinetic_energy_J();
+    if (active_[i] && !fixed_[i]) e += bodies_[i].kinetic_energy_J();
   return e;
 }
 
@@ -1265,6 +1274,8 @@ World::State World::save_state() const {
     s.bodies.push_back(bodies_[b]);
     s.bodies.back().first_sphere = sphere_id_[bodies_[b].first_sphere];
     s.active.push_back(active_[b]);
+    s.fixed.push_back(fixed_[b]);
+    s.fixed_omega_rad_s.push_back(fixed_omega_[b]);
   }
   const int H = law_.history_size();
   for (size_t n = 0; n < pairs_.size(); ++n)
@@ -1292,6 +1303,8 @@ void World::load_state(const State& s) {
   reorder_bodies(index_order());
   bodies_ = s.bodies;
   active_ = s.active;
+  fixed_ = s.fixed;
+  fixed_omega_ = s.fixed_omega_rad_s;
   energy_started_ = false;
   time_ = s.time_s;
   steps_ = s.steps;
@@ -1327,7 +1340,7 @@ void World::classify_bodies() {
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const Body& b = bodies_[i];
     const Eigen::Vector3d& I = b.principal_moments_kgm2;
-    lone_[i] = !b.fixed && b.sphere_count == 1 && local_[b.first_sphere].isZero(0) &&
+    lone_[i] = !fixed_[i] && b.sphere_count == 1 && local_[b.first_sphere].isZero(0) &&
                I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff();
   }
 }

@@ -36,11 +36,12 @@ struct Body {
   Eigen::Vector3d L = Eigen::Vector3d::Zero();  // angular momentum, world
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   int first_sphere = 0, sphere_count = 0;
-  bool fixed = false;  // moves with its given velocities, no forces act
-  Eigen::Vector3d fixed_omega = Eigen::Vector3d::Zero();
-  // (What does not change, the body's own frame and its reach, is the world's BodyFrame: the
-  // passes over the bodies stream every byte of this struct, and it is smaller without them.)
+  // (What does not change, the body's own frame and its reach, and whether it moves with a
+  // prescribed velocity, is the world's: the passes over the bodies stream every byte of this
+  // struct, and at 192 bytes it is three cache lines. A prescribed angular velocity here made it
+  // 224, and the pour of 20,000 spheres slower by about a tenth.)
 
+  // Of a body moving under forces (World::body_omega, World::kinetic_energy_J for any body).
   Eigen::Vector3d omega() const;  // world angular velocity from L
   double kinetic_energy_J() const;
 };
@@ -168,6 +169,10 @@ class World {
   // budget starts again.
   void stop_body(int b);
   bool body_active(int b) const { return active_[body_at_[b]]; }
+  // Whether body b moves with its given velocities (no forces act), and its world angular
+  // velocity (the given one when it does), rad/s.
+  bool body_fixed(int b) const { return fixed_[body_at_[b]]; }
+  Eigen::Vector3d body_omega(int b) const;
   // Gravity may change during a run (a tilting test turns it instead of the plane).
   void set_gravity(const Eigen::Vector3d& g_m_s2) {
     settings_.gravity_m_s2 = g_m_s2;
@@ -263,6 +268,8 @@ class World {
   std::vector<int> reorder_bodies(const std::vector<int>& new_to_old);
   std::vector<int> index_order() const;  // new_to_old for index order
   std::vector<char> active_;
+  std::vector<char> fixed_;                   // moves with its given velocities, no forces act
+  std::vector<Eigen::Vector3d> fixed_omega_;  // its given angular velocity, rad/s (world)
   std::vector<char> lone_;  // a lone sphere at its centre of mass, moving under forces
   void classify_bodies();   // sets lone_ (the bodies' masses and spheres are set once)
   std::vector<Wall> walls_;
@@ -347,7 +354,8 @@ class World {
 
 struct World::State {
   std::vector<Body> bodies;
-  std::vector<char> active;
+  std::vector<char> active, fixed;
+  std::vector<Eigen::Vector3d> fixed_omega_rad_s;
   std::vector<std::pair<std::array<int, 2>, std::vector<double>>> pair_history;
   std::vector<std::pair<uint64_t, std::vector<double>>> wall_history;
   double time_s = 0;

@@ -207,7 +207,7 @@ double rms_surface_speed_m_s(const Run& run) {
   for (int b : run.bodies) {
     if (!w.body_active(b)) continue;
     const Body& B = w.bodies()[b];
-    const double v = B.v.norm() + B.omega().norm() * w.bounding_radius_m(b);
+    const double v = B.v.norm() + w.body_omega(b).norm() * w.bounding_radius_m(b);
     sum += v * v, ++n;
   }
   return n ? std::sqrt(sum / n) : 0.0;
