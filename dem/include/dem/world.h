@@ -317,8 +317,10 @@ class World {
   struct WallList {
     std::vector<int> spheres, tri_begin, tris;
     std::vector<std::array<Eigen::Vector3d, 2>> boxes;  // per triangle of the wall: lo, hi
-    Eigen::Vector3d point, normal;  // the wall's geometry when built: a wall moved by hand
-    double radius = 0;              // (walls() is writable) gets its list built again
+    // The wall's geometry when built: a wall moved by hand (walls() is writable) gets its list
+    // built again.
+    Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
+    double radius = 0;
     size_t triangles = 0;
     double triangle_checksum = 0;  // of the vertices, so triangles replaced in place are seen
     bool valid = false;
