@@ -88,8 +88,11 @@ std::vector<InteriorVoxel> MeshDistance::interior_voxels() const {
   const float deep = static_cast<float>(0.5 * ext.minCoeff() / impl_->voxel_m) + 2.0f;
   const auto grid = detail::mesh_level_set(impl_->mesh, impl_->voxel_m, deep, 3.0f);
   std::vector<InteriorVoxel> out;
+  // A centre that falls on the surface (a box's face on the grid's planes) gets a distance of
+  // either sign in the grid's single precision: only centres deeper than 1 % of a voxel count.
+  const float shallowest = static_cast<float>(-0.01 * impl_->voxel_m);
   for (auto it = grid->cbeginValueOn(); it; ++it) {
-    if (!it.isVoxelValue() || *it >= 0) continue;
+    if (!it.isVoxelValue() || *it >= shallowest) continue;
     const openvdb::Vec3d w = grid->indexToWorld(it.getCoord());
     out.push_back({Eigen::Vector3d(w.x(), w.y(), w.z()), -static_cast<double>(*it)});
   }

@@ -36,8 +36,8 @@ class MeshDistance {
   // Exact signed distance (m, negative inside); gradient, if not null, receives its gradient: the
   // unit vector from the nearest surface point to p, turned outward.
   double signed_distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const;
-  // Every voxel centre of an OpenVDB signed distance grid (spacing voxel_m) inside the mesh,
-  // with its depth, in lexicographic order of centres.
+  // Every voxel centre of an OpenVDB signed distance grid (spacing voxel_m) inside the mesh
+  // deeper than 1 % of a voxel, with its depth, in lexicographic order of centres.
   std::vector<InteriorVoxel> interior_voxels() const;
 
  private:
