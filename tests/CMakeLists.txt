@@ -50,6 +50,10 @@ rockclump_test(test_meshio
   meshio/test_decimate_mesh.cpp
   meshio/test_oriented_bounding_box.cpp
   meshio/test_make_rock.cpp
+  meshio/test_units.cpp
+  meshio/test_splitmix64.cpp
+  meshio/test_save_mesh.cpp
+  meshio/test_subdivide_mesh.cpp
   meshio/test_real_scans.cpp)
 rockclump_test(test_shapefit
   shapefit/test_shape_class.cpp
@@ -60,6 +64,12 @@ rockclump_test(test_shapefit
   shapefit/test_fit_clump.cpp
   shapefit/test_clump_mass_models.cpp
   shapefit/test_column_integrals.cpp
+  shapefit/test_body_frame.cpp
+  shapefit/test_mesh_distance.cpp
+  shapefit/test_init_spheres.cpp
+  shapefit/test_optimise_spheres.cpp
+  shapefit/test_clump_metrics.cpp
+  shapefit/test_make_template.cpp
   shapefit/test_real_scan_fits.cpp)
 rockclump_test(test_clumplib
   clumplib/test_sphere_sum_mass.cpp
