@@ -169,9 +169,7 @@ class World {
   // budget starts again.
   void stop_body(int b);
   bool body_active(int b) const { return active_[body_at_[b]]; }
-  // Whether body b moves with its given velocities (no forces act), and its world angular
-  // velocity (the given one when it does), rad/s.
-  bool body_fixed(int b) const { return fixed_[body_at_[b]]; }
+  // Body b's world angular velocity, rad/s: its given one when it moves with given velocities.
   Eigen::Vector3d body_omega(int b) const;
   // Gravity may change during a run (a tilting test turns it instead of the plane).
   void set_gravity(const Eigen::Vector3d& g_m_s2) {
