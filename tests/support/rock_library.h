@@ -1,5 +1,7 @@
-// A clump library of 12 of the default rocks (three per class), built once into the test build
-// folder by the CLI and reused by later runs. For the experiment and calibration tests.
+// A clump library of 12 of the default rocks (three per class), built into the test build folder
+// by the CLI and reused by later runs until the CLI is rebuilt (a changed fit makes other
+// clumps, and a library kept from before would test the old ones). For the experiment and
+// calibration tests.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -11,7 +13,8 @@ namespace testshapes {
 
 // Inputs: the library file to build or reuse, the sphere counts (e.g. "10,35,75").
 inline clumplib::Library default_rock_library(const std::string& path, const std::string& counts) {
-  if (!std::filesystem::exists(path)) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(path) || fs::last_write_time(ROCKCLUMP_EXE) > fs::last_write_time(path)) {
     std::string files;
     const std::string S = std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/";
     for (const char* f :
