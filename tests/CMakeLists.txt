@@ -61,6 +61,8 @@ rockclump_test(test_shapefit
   shapefit/test_default_rock_set.cpp
   shapefit/test_union_mesh.cpp
   shapefit/test_surface_objective.cpp
+  shapefit/test_exp_nonpositive.cpp
+  shapefit/surface_objective_baseline.cpp
   shapefit/test_fit_clump.cpp
   shapefit/test_clump_mass_models.cpp
   shapefit/test_column_integrals.cpp
@@ -71,6 +73,11 @@ rockclump_test(test_shapefit
   shapefit/test_clump_metrics.cpp
   shapefit/test_make_template.cpp
   shapefit/test_real_scan_fits.cpp)
+# (the objective's exponential is internal to shapefit: tests/shapefit/test_exp_nonpositive.cpp)
+target_include_directories(test_shapefit PRIVATE ${PROJECT_SOURCE_DIR}/shapefit/src)
+# The same flags as the library's own copy (shapefit/CMakeLists.txt), so the bits can agree.
+set_source_files_properties(shapefit/surface_objective_baseline.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-ffp-contract=off")
 rockclump_test(test_clumplib
   clumplib/test_sphere_sum_mass.cpp
   clumplib/test_atomic_write.cpp

@@ -84,8 +84,9 @@ TEST(SurfaceObjective, ReusedNearSphereListsGiveTheSameObjectiveAndGradientBitFo
       ASSERT_EQ(g_full, g_list);
     }
     EXPECT_LT(lists.rebuilds, calls / 2);
-    if (k > 1e4)
+    if (k > 1e4) {
       EXPECT_LT(lists.index.size(), 40u * s.V.rows() / 2) << "the lists leave far spheres out";
+    }
   }
 }
 
@@ -106,5 +107,35 @@ TEST(SurfaceObjective, SoftMinIsMinusLogSumExpOfTheSphereDistances) {
     }
     const double expected = sum / s.V.rows();
     EXPECT_NEAR(shapefit::surface_objective(s.V, sp, k), expected, 1e-12 * expected) << k;
+  }
+}
+
+namespace shapefit {
+double surface_objective_baseline(const meshio::Vertices&, const std::vector<clumplib::Sphere>&,
+                                  double, std::vector<double>*, NearSpheres*);
+}
+
+TEST(SurfaceObjective, TheCloneThisMachineRunsGivesTheBaselinesBitsSoFitsRepeatAcrossMachines) {
+  // Spheres of several sizes through and around an icosphere: vertex lists long and short, with
+  // lists and without, exact and soft, so that every loop runs with every remainder.
+  const meshio::Mesh s = testshapes::icosphere(0.01, 3);
+  meshio::SplitMix64 rng{11};
+  for (int m : {1, 3, 10, 37}) {
+    std::vector<clumplib::Sphere> sp;
+    for (int i = 0; i < m; ++i)
+      sp.push_back({Eigen::Vector3d(0.016 * (rng.uniform() - 0.5), 0.016 * (rng.uniform() - 0.5),
+                                    0.016 * (rng.uniform() - 0.5)),
+                    0.001 + 0.006 * rng.uniform()});
+    for (double k : {0.0, 200.0, 3000.0, 60000.0})
+      for (bool with_lists : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << "m " << m << " k " << k << " lists " << with_lists);
+        shapefit::NearSpheres a, b;
+        std::vector<double> ga, gb;
+        const double fa = shapefit::surface_objective(s.V, sp, k, &ga, with_lists ? &a : nullptr);
+        const double fb =
+            shapefit::surface_objective_baseline(s.V, sp, k, &gb, with_lists ? &b : nullptr);
+        EXPECT_EQ(fa, fb);
+        EXPECT_EQ(ga, gb);
+      }
   }
 }
