@@ -6,10 +6,11 @@
 // sigma^2 = measurement uncertainty^2 + leverage * noise^2 (noise: the seed-to-seed spread from
 // repeating the calibrated baseline with several seeds; leverage: the prediction's share of
 // one seed's variance, Surrogate::leverage) and, for a held-out response, the parameters'
-// uncertainty left by the calibration (J S J'), plus ln(n) per free parameter (the Bayesian
-// information criterion, Schwarz 1978): an extension must buy its extra parameter. A difference of
-// 10 in that score is "very strong" evidence (Kass & Raftery 1995) and is what `decisive` means
-// here.
+// uncertainty left by the calibration (J S J'); plus sum ln(sigma^2), the Gaussian likelihood's
+// normalisation, so that being unsure of a response is not scored as predicting it; plus ln(n)
+// per free parameter (the Bayesian information criterion, Schwarz 1978): an extension must buy
+// its extra parameter. A difference of 10 in that score is "very strong" evidence (Kass &
+// Raftery 1995) and is what `decisive` means here.
 #pragma once
 #include <map>
 #include <string>

@@ -80,6 +80,7 @@ void evaluate(ModelFit& f, const std::vector<LabRun>& family, const Surrogate* k
   }
   const Eigen::MatrixXd cov = info.inverse();
   f.chi2 = 0;
+  double log_var = 0;  // sum of ln(sigma^2): the Gaussian likelihood's normalisation
   for (const Response& r : d.responses) {
     double var = sigma_t[r.key()] * sigma_t[r.key()];
     if (!contains(f.fit_keys, r.key())) {
@@ -90,8 +91,12 @@ void evaluate(ModelFit& f, const std::vector<LabRun>& family, const Surrogate* k
     f.sigma[r.key()] = std::sqrt(var) * scale(r);
     const double z = z_of(r, f);
     f.chi2 += z * z;
+    log_var += std::log(var);
   }
-  f.score = f.chi2 + counted(f) * std::log(static_cast<double>(d.responses.size()));
+  // -2 ln(likelihood) up to a constant, chi2 + sum ln(sigma^2), not chi2 alone: with chi2 alone a
+  // model that is merely unsure of a response (a large J S J' from a poorly constrained
+  // parameter) scores as if it had predicted it. Plus ln(n) per counted parameter (BIC).
+  f.score = f.chi2 + log_var + counted(f) * std::log(static_cast<double>(d.responses.size()));
 }
 
 // The runs that sample the model at m with those microproperties free (same_model).
