@@ -26,7 +26,7 @@ double sample(meshio::SplitMix64& rng, int i) {
 }  // namespace
 
 // glibc picks its exp built with fused multiply-adds on processors with FMA and AVX2; that build
-// rounds as this one does. Elsewhere the library's own rounding differs in about 1 point in 1500
+// rounds as this one does. Elsewhere the library's own rounding differs in about 1 point in 1400
 // (by an ulp), so there the test asks for 1 ulp.
 TEST(ExpNonpositive, GivesTheCLibrarysBitsFromMinus512ToZeroWhereItsExpUsesFma) {
   const bool fma = __builtin_cpu_supports("fma") && __builtin_cpu_supports("avx2");
