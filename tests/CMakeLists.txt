@@ -77,7 +77,7 @@ rockclump_test(test_shapefit
 target_include_directories(test_shapefit PRIVATE ${PROJECT_SOURCE_DIR}/shapefit/src)
 # The same flags as the library's own copy (shapefit/CMakeLists.txt), so the bits can agree.
 set_source_files_properties(shapefit/surface_objective_baseline.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-ffp-contract=off")
+                            "-fno-math-errno;-fno-rounding-math;-ffp-contract=off")
 rockclump_test(test_clumplib
   clumplib/test_sphere_sum_mass.cpp
   clumplib/test_atomic_write.cpp
