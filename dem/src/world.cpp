@@ -549,6 +549,15 @@ void World::build_wall_list(size_t wi) {
         const Eigen::Vector3d &lo = L.boxes[ti][0], &hi = L.boxes[ti][1];
         if ((x.array() < lo.array() - reach).any() || (x.array() > hi.array() + reach).any())
           continue;
+        // The box of an inclined triangle (a hopper's cone) holds many spheres far from its
+        // plane: list only those within reach of the triangle itself. One left out is farther
+        // than radius + skin from it, so it makes no contact before the next rebuild: the same
+        // contacts as listing every sphere in the box, for fewer distances a step.
+        const auto& tr = w.triangles[ti];
+        int feature;
+        if ((closest_on_triangle(x, tr[0], tr[1], tr[2], feature) - x).squaredNorm() >=
+            reach * reach)
+          continue;
         L.tris.push_back(static_cast<int>(ti));
         near = true;
       }
@@ -916,7 +925,7 @@ void World::add_wall_contacts() {
       build_wall_list(wi);
       current = wall_list_current(wi);
     }
-    const WallList* list = current ? &wall_lists_[wi] : nullptr;
+    const WallList* list = current && settings_.wall_lists ? &wall_lists_[wi] : nullptr;
     const size_t count = list ? list->spheres.size() : pos_.size();
     for (size_t c = 0; c < count; ++c) {
       const size_t k = list ? list->spheres[c] : c;

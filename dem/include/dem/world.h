@@ -98,6 +98,10 @@ struct WorldSettings {
   // With the slots in space's order, keep the bodies so too (the passes over the bodies then
   // walk the slots forward); the result is the same either way, bit for bit.
   bool bodies_in_space_order = true;
+  // Static walls are checked only against the spheres listed near them at the last rebuild;
+  // false checks every sphere each step, as a moving wall is (the reference the lists are tested
+  // against: the same contacts, so the same result bit for bit).
+  bool wall_lists = true;
 };
 
 // The bodies by the index add_body returned, whatever order the world keeps them in (a view:
