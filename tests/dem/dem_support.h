@@ -39,6 +39,15 @@ inline dem::WorldSettings settings(double dt, Eigen::Vector3d g = Eigen::Vector3
   return s;
 }
 
+// The mixed bodies of the bit-for-bit tests: a lone 5 mm sphere, or (`clump`) three overlapping
+// spheres, two of 4 mm at -+offset along x and one of 3 mm at (0, offset, 1 mm).
+inline std::vector<clumplib::Sphere> sphere_or_clump(bool clump, double offset_m) {
+  if (!clump) return {{Eigen::Vector3d::Zero(), 0.005}};
+  return {{Eigen::Vector3d(-offset_m, 0, 0), 0.004},
+          {Eigen::Vector3d(offset_m, 0, 0), 0.004},
+          {Eigen::Vector3d(0, offset_m, 0.001), 0.003}};
+}
+
 inline double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * M_PI * r * r * r; }
 
 }  // namespace testdem

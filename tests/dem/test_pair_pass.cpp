@@ -20,11 +20,7 @@ void build(dem::World& w, bool scrambled = false) {
     const int i = n % 5, j = (n / 5) % 5, k = n / 25;
     const Eigen::Vector3d at(0.008 + 0.011 * i + 1e-4 * (n % 3), 0.008 + 0.011 * j,
                              0.008 + 0.012 * k);
-    std::vector<clumplib::Sphere> s = {{Eigen::Vector3d::Zero(), 0.005}};
-    if (n % 2)
-      s = {{Eigen::Vector3d(-0.002, 0, 0), 0.004},
-           {Eigen::Vector3d(0.002, 0, 0), 0.004},
-           {Eigen::Vector3d(0, 0.002, 0.001), 0.003}};
+    const std::vector<clumplib::Sphere> s = testdem::sphere_or_clump(n % 2, 0.002);
     auto b = dem::sphere_body(s, 2610, at);
     b.angular_velocity_rad_s = Eigen::Vector3d(n % 5, 1, -(n % 3));
     w.add_body(b);

@@ -86,11 +86,7 @@ double pour_through_funnel(dem::World& w) {
     const int i = n % 6, j = (n / 6) % 6, k = n / 36;
     const Eigen::Vector3d at(-0.045 + 0.018 * i + 1e-4 * (n % 3), -0.045 + 0.018 * j,
                              0.07 + 0.02 * k);
-    std::vector<clumplib::Sphere> s = {{Eigen::Vector3d::Zero(), 0.005}};
-    if (n % 2)
-      s = {{Eigen::Vector3d(-0.003, 0, 0), 0.004},
-           {Eigen::Vector3d(0.003, 0, 0), 0.004},
-           {Eigen::Vector3d(0, 0.003, 0.001), 0.003}};
+    const std::vector<clumplib::Sphere> s = testdem::sphere_or_clump(n % 2, 0.003);
     w.add_body(dem::sphere_body(s, 2610, at));
   }
   double most = 0;
@@ -108,19 +104,14 @@ TEST(WallLists, AFunnelsWallsListedNearTheSpheresGiveTheContactsOfCheckingEveryS
   // than the skin between rebuilds, so none of them could touch: the same contacts in the same
   // order as checking every sphere against every triangle each step, so the same bits.
   dem::WorldSettings s = testdem::settings(2e-5);
-  dem::World listed(dem::ContactLaw::from_params(testdem::contact({{"normal", "linear"},
-                                                                   {"kn_N_m", 2e4},
-                                                                   {"ks_N_m", 2e4},
-                                                                   {"damping_ratio", 0.2},
-                                                                   {"friction", 0.5}})),
-                    s);
+  const dem::Params law = testdem::contact({{"normal", "linear"},
+                                            {"kn_N_m", 2e4},
+                                            {"ks_N_m", 2e4},
+                                            {"damping_ratio", 0.2},
+                                            {"friction", 0.5}});
+  dem::World listed(dem::ContactLaw::from_params(law), s);
   s.wall_lists = false;
-  dem::World every(dem::ContactLaw::from_params(testdem::contact({{"normal", "linear"},
-                                                                  {"kn_N_m", 2e4},
-                                                                  {"ks_N_m", 2e4},
-                                                                  {"damping_ratio", 0.2},
-                                                                  {"friction", 0.5}})),
-                   s);
+  dem::World every(dem::ContactLaw::from_params(law), s);
   const double force_listed = pour_through_funnel(listed);
   const double force_every = pour_through_funnel(every);
   EXPECT_GT(force_listed, 0.01);  // the cone carried clumps: the walls were in contact
