@@ -100,7 +100,9 @@ struct WorldSettings {
   bool bodies_in_space_order = true;
   // Static walls are checked only against the spheres listed near them at the last rebuild;
   // false checks every sphere each step, as a moving wall is (the reference the lists are tested
-  // against: the same contacts, so the same result bit for bit).
+  // against). The same contacts either way; the same result bit for bit while the slots keep the
+  // spheres' own order (below spatial_min_spheres), since without lists a wall's force is summed
+  // in sphere order, with them in slot order.
   bool wall_lists = true;
 };
 
