@@ -8,6 +8,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
 
 #include "dem/dem_error.h"
 
@@ -407,25 +408,44 @@ void World::rebuild_neighbours() {
   std::vector<int> fill(head.begin(), head.end() - 1);
   for (const int k : sphere_at_)
     if (cid[k] >= 0) order[fill[cid[k]]++] = k;
-  // The pairs: each within reach once (c < s in cell order).
-  for (int c = 0; c < head[ncell]; ++c) {
-    const int k = order[c];
-    const Eigen::Vector3i cc = cell_of(pos_[k]);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const Eigen::Vector3i o = cc + Eigen::Vector3i(dx, dy, dz);
-          if ((o.array() < 0).any() || (o.array() >= dims.array()).any()) continue;
-          const int oc = o.x() + dims.x() * (o.y() + dims.y() * o.z());
-          for (int s = std::max(head[oc], c + 1); s < head[oc + 1]; ++s) {
-            const int j = order[s];
-            if (sphere_body_[j] == sphere_body_[k]) continue;
-            const double reach = radius_[k] + radius_[j] + skin_;
-            if ((pos_[j] - pos_[k]).squaredNorm() > reach * reach) continue;
-            pairs_.push_back(sphere_id_[k] < sphere_id_[j] ? Pair{k, j, 0, 0, false}
-                                                           : Pair{j, k, 0, 0, false});
+  // The pairs: each within reach once (c < s in cell order). On threads for many spheres, each
+  // a run of cells into its own list, joined in cell order: the same list as one pass makes.
+  auto search = [&](int c0, int c1, std::vector<Pair>& out) {
+    for (int c = c0; c < c1; ++c) {
+      const int k = order[c];
+      const Eigen::Vector3i cc = cell_of(pos_[k]);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector3i o = cc + Eigen::Vector3i(dx, dy, dz);
+            if ((o.array() < 0).any() || (o.array() >= dims.array()).any()) continue;
+            const int oc = o.x() + dims.x() * (o.y() + dims.y() * o.z());
+            for (int s = std::max(head[oc], c + 1); s < head[oc + 1]; ++s) {
+              const int j = order[s];
+              if (sphere_body_[j] == sphere_body_[k]) continue;
+              const double reach = radius_[k] + radius_[j] + skin_;
+              if ((pos_[j] - pos_[k]).squaredNorm() > reach * reach) continue;
+              out.push_back(sphere_id_[k] < sphere_id_[j] ? Pair{k, j, 0, 0, false}
+                                                          : Pair{j, k, 0, 0, false});
+            }
           }
-        }
+    }
+  };
+  const int listed = head[ncell];
+  const bool threaded = threads_allowed() > 1 && static_cast<size_t>(listed) >= kParallelMinBodies;
+  if (threaded) {
+    const int parts = 8 * static_cast<int>(threads_allowed());
+    std::vector<std::vector<Pair>> part(parts);
+    tbb::parallel_for(0, parts, [&](int t) {
+      search(static_cast<int>(int64_t(listed) * t / parts),
+             static_cast<int>(int64_t(listed) * (t + 1) / parts), part[t]);
+    });
+    size_t total = 0;
+    for (const auto& q : part) total += q.size();
+    pairs_.reserve(total);
+    for (const auto& q : part) pairs_.insert(pairs_.end(), q.begin(), q.end());
+  } else {
+    search(0, listed, pairs_);
   }
   // The slots. In a large dense packing (several pairs per sphere, more spheres than the core's
   // cache holds) they go cell by cell, so a pair's two spheres are near each other in the arrays
@@ -454,8 +474,15 @@ void World::rebuild_neighbours() {
     for (int c = 0; c < slots; ++c) order[c] = moved[order[c]];
     for (Pair& p : pairs_) p.i = moved[p.i], p.j = moved[p.j];
   }
-  slot_sphere_.assign(order.begin(), order.begin() + slots);
-  if (!spatial) std::sort(slot_sphere_.begin(), slot_sphere_.end());
+  if (spatial) {
+    slot_sphere_.assign(order.begin(), order.begin() + slots);
+  } else {  // the listed spheres in index order: a pass over a mask, not a sort
+    std::vector<char> listed_sphere(n, 0);
+    for (int c = 0; c < slots; ++c) listed_sphere[order[c]] = 1;
+    slot_sphere_.reserve(slots);
+    for (size_t k = 0; k < n; ++k)
+      if (listed_sphere[k]) slot_sphere_.push_back(static_cast<int>(k));
+  }
   slot_const_.resize(slots);
   slot_x_.resize(spatial ? slots : 0);
   for (int a = 0; a < slots; ++a) {
@@ -467,20 +494,32 @@ void World::rebuild_neighbours() {
   }
   for (Pair& p : pairs_) p.a = sphere_slot_[p.i], p.b = sphere_slot_[p.j];
   // In slot order, so the pass walks the slots forward.
-  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& x, const Pair& y) {
+  // (No two pairs have the same two slots, so any sort, on threads or not, gives this order.)
+  const auto slot_order = [](const Pair& x, const Pair& y) {
     const int x0 = std::min(x.a, x.b), y0 = std::min(y.a, y.b);
     return x0 != y0 ? x0 < y0 : std::max(x.a, x.b) < std::max(y.a, y.b);
-  });
+  };
+  if (threaded)
+    tbb::parallel_sort(pairs_.begin(), pairs_.end(), slot_order);
+  else
+    std::sort(pairs_.begin(), pairs_.end(), slot_order);
   // The pairs and slots depend only on the positions at this rebuild: deterministic, and a
   // checkpoint keeps those positions so a resumed run rebuilds the same.
   pair_history_.assign(pairs_.size() * H, 0.0);
-  for (size_t n = 0; n < pairs_.size(); ++n) {
-    auto it = keep.find(pair_key(sphere_id_[pairs_[n].i], sphere_id_[pairs_[n].j]));
-    if (it == keep.end()) continue;
-    pairs_[n].touching = true;
-    std::copy(old_history.begin() + it->second, old_history.begin() + it->second + H,
-              pair_history_.begin() + n * H);
-  }
+  auto carry = [&](size_t n0, size_t n1) {  // each pair its own history: any order
+    for (size_t n = n0; n < n1; ++n) {
+      auto it = keep.find(pair_key(sphere_id_[pairs_[n].i], sphere_id_[pairs_[n].j]));
+      if (it == keep.end()) continue;
+      pairs_[n].touching = true;
+      std::copy(old_history.begin() + it->second, old_history.begin() + it->second + H,
+                pair_history_.begin() + n * H);
+    }
+  };
+  if (threaded && !keep.empty())
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pairs_.size(), 4096),
+                      [&](const tbb::blocked_range<size_t>& r) { carry(r.begin(), r.end()); });
+  else
+    carry(0, pairs_.size());
   ranges_threads_ = 0;  // the threaded pass partitions the new list when it first runs
   build_wall_lists();
 }
@@ -718,8 +757,24 @@ inline bool World::update_touching(size_t n, int H) {
 size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
   // Branch-free: in a dense bed touching and not alternate unpredictably.
   const int H = law_.history_size();
-  size_t count = 0;
-  for (size_t n = n0; n < n1; ++n) {
+  size_t count = 0, n = n0;
+  if (pos_.size() >= kPrefetchMinSpheres) {
+    // A pair's second sphere is anywhere in the arrays when the spheres are not in space's
+    // order (a pour): asked for ahead, its cache misses overlap instead of queueing. (Not for a
+    // few spheres, which the core's cache holds: there the requests only cost.)
+    for (; n + kPairPrefetch < n1; ++n) {
+      const Pair& q = pairs_[n + kPairPrefetch];
+      if (spatial_slots_) {
+        __builtin_prefetch(&slot_x_[q.b]);
+      } else {
+        __builtin_prefetch(&pos_[q.j]);
+        __builtin_prefetch(&slot_const_[q.b]);
+      }
+      touching[count] = n;
+      count += update_touching(n, H);
+    }
+  }
+  for (; n < n1; ++n) {
     touching[count] = n;
     count += update_touching(n, H);
   }
@@ -929,20 +984,78 @@ void World::add_wall_contacts() {
     const size_t count = list ? list->spheres.size() : pos_.size();
     for (size_t c = 0; c < count; ++c) {
       const size_t k = list ? list->spheres[c] : c;
-      const int b = sphere_body_[k];
+      if (list && c + kWallPrefetch < count && pos_.size() >= kPrefetchMinSpheres) {
+        // A list in sphere order is scattered through the sphere arrays when the spheres are
+        // not in space's order (a pour): a cache miss in each array per sphere, one after the
+        // other. Asked for ahead, they overlap.
+        const int kf = list->spheres[c + kWallPrefetch];
+        __builtin_prefetch(&sphere_slot_[kf]);
+        __builtin_prefetch(&radius_[kf]);
+        if (!spatial_slots_) __builtin_prefetch(&pos_[kf]);  // (else the list walks the slots)
+      }
       // A list holds only active bodies that move under forces (a body removed or loaded
       // rebuilds it): the check that reads the body, a cache miss per sphere, is for no list.
-      if (!list && (!active_[b] || fixed_[b])) continue;
+      if (!list && (!active_[sphere_body_[k]] || fixed_[sphere_body_[k]])) continue;
       // What the contact needs of its sphere and body is in the sphere's slot (a list is in slot
       // order, so in a dense packing these are near each other), and its force goes there.
       const int a = sphere_slot_[k];
       if (a < 0) continue;  // (a list left from before every body was removed)
       const Eigen::Vector3d x = spatial_slots_ ? Eigen::Vector3d(slot_x_[a].head<3>()) : pos_[k];
       const double r = radius_[k];
+      // One contact of this sphere with the wall.
+      auto touch = [&](const Hit& h) {
+        const int kb = slot_const_[a].kin;
+        const SlotKin& B = kin_[kb];
+        if (h.overlap > settings_.max_overlap_fraction * r) {
+          std::ostringstream m;
+          m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body "
+            << body_id_[sphere_body_[k]] << " and wall '"
+            << (w.name.empty() ? std::to_string(wi) : w.name) << "' at t = " << time_ << " s";
+          throw DemError(
+              m.str(),
+              "the body started inside the wall, the time step is too large, or the wall moves "
+              "too fast");
+        }
+        ContactInput in;
+        in.overlap_m = h.overlap;
+        in.normal = h.normal;
+        in.radius_eff_m = r;
+        in.mass_eff_kg = 1.0 / slot_const_[a].inv_mass_per_kg;
+        const Eigen::Vector3d v_wall = wall_point_velocity(w, h.point);
+        in.v_rel = (B.v + B.w.cross(h.point - B.xb)) - v_wall;
+        in.w_rel = B.w - w.motion.angular_velocity_rad_s;
+        in.friction = w.friction;
+        in.dt_s = dt_;
+        const uint64_t key = wall_key(sphere_id_[k], static_cast<int>(wi), h.feature_id);
+        WallContact* c = nullptr;
+        // Where the last step's list says it is (or one further on: a contact before it ended).
+        for (int ahead = 0; ahead < 2 && !c && cursor + ahead < wall_order_.size(); ++ahead)
+          if (wall_order_[cursor + ahead].first == key) {
+            c = wall_order_[cursor + ahead].second;
+            cursor += ahead + 1;
+          }
+        if (!c) {
+          auto [it, fresh] = wall_history_.try_emplace(key);
+          if (fresh) it->second.history.assign(law_.history_size(), 0.0);
+          c = &it->second;
+        }
+        wall_order_next_.push_back({key, c});
+        touched += c->step != steps_;
+        c->step = steps_;
+        const ContactLaw::Result res = law_.evaluate(in, c->history.data());
+        ++contacts_this_step_;
+        slot_force_[kb] += res.force_N;
+        slot_torque_[kb] += (h.point - B.xb).cross(res.force_N) + res.torque_Nm;
+        w.force_N -= res.force_N;
+        if (energy_step()) wall_elastic_J_ += spring_energy_J(res.force_N, h.normal, h.overlap, r);
+        work_in_J_ += res.force_N.dot(v_wall) * dt_;
+      };
+      // A plane or a cylinder touches a sphere once at most: that contact at once; triangles
+      // collect theirs first, to keep only faces or the deepest.
       hits.clear();
       if (w.kind == Wall::Kind::plane) {
         const double dist = (x - p0).dot(n0);
-        if (dist < r && dist > -r) hits.push_back({x - dist * n0, -n0, r - dist, 0, 0});
+        if (dist < r && dist > -r) touch({x - dist * n0, -n0, r - dist, 0, 0});
       } else if (w.kind == Wall::Kind::cylinder) {
         const Eigen::Vector3d rel = x - p0;
         const double s = rel.dot(n0);
@@ -955,9 +1068,9 @@ void World::add_wall_contacts() {
         // inward when the sphere is outside it.
         const double gap = w.radius_m - rn;  // > 0: the sphere's centre is inside
         if (w.two_sided && gap < 0 && -gap < r)
-          hits.push_back({p0 + s * n0 + w.radius_m * out, -out, r + gap, 0, 0});
+          touch({p0 + s * n0 + w.radius_m * out, -out, r + gap, 0, 0});
         else if (gap < r && (gap >= 0 || !w.two_sided))
-          hits.push_back({p0 + s * n0 + w.radius_m * out, out, r - gap, 0, 0});
+          touch({p0 + s * n0 + w.radius_m * out, out, r - gap, 0, 0});
       } else {
         const size_t t0 = list ? list->tri_begin[c] : 0,
                      t1 = list ? list->tri_begin[c + 1] : tris.size();
@@ -996,52 +1109,7 @@ void World::add_wall_contacts() {
           }
         }
       }
-      for (const Hit& h : hits) {
-        const int kb = slot_const_[a].kin;
-        const SlotKin& B = kin_[kb];
-        if (h.overlap > settings_.max_overlap_fraction * r) {
-          std::ostringstream m;
-          m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body "
-            << body_id_[b] << " and wall '" << (w.name.empty() ? std::to_string(wi) : w.name)
-            << "' at t = " << time_ << " s";
-          throw DemError(
-              m.str(),
-              "the body started inside the wall, the time step is too large, or the wall moves "
-              "too fast");
-        }
-        ContactInput in;
-        in.overlap_m = h.overlap;
-        in.normal = h.normal;
-        in.radius_eff_m = r;
-        in.mass_eff_kg = 1.0 / slot_const_[a].inv_mass_per_kg;
-        in.v_rel = (B.v + B.w.cross(h.point - B.xb)) - wall_point_velocity(w, h.point);
-        in.w_rel = B.w - w.motion.angular_velocity_rad_s;
-        in.friction = w.friction;
-        in.dt_s = dt_;
-        const uint64_t key = wall_key(sphere_id_[k], static_cast<int>(wi), h.feature_id);
-        WallContact* c = nullptr;
-        // Where the last step's list says it is (or one further on: a contact before it ended).
-        for (int ahead = 0; ahead < 2 && !c && cursor + ahead < wall_order_.size(); ++ahead)
-          if (wall_order_[cursor + ahead].first == key) {
-            c = wall_order_[cursor + ahead].second;
-            cursor += ahead + 1;
-          }
-        if (!c) {
-          auto [it, fresh] = wall_history_.try_emplace(key);
-          if (fresh) it->second.history.assign(law_.history_size(), 0.0);
-          c = &it->second;
-        }
-        wall_order_next_.push_back({key, c});
-        touched += c->step != steps_;
-        c->step = steps_;
-        const ContactLaw::Result res = law_.evaluate(in, c->history.data());
-        ++contacts_this_step_;
-        slot_force_[kb] += res.force_N;
-        slot_torque_[kb] += (h.point - B.xb).cross(res.force_N) + res.torque_Nm;
-        w.force_N -= res.force_N;
-        if (energy_step()) wall_elastic_J_ += spring_energy_J(res.force_N, h.normal, h.overlap, r);
-        work_in_J_ += res.force_N.dot(wall_point_velocity(w, h.point)) * dt_;
-      }
+      for (const Hit& h : hits) touch(h);
     }
   }
   // Contacts that ended this step lose their history (when every stored one was touched, none

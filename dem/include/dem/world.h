@@ -219,6 +219,9 @@ class World {
     bool active;
   };
   static constexpr size_t kPairChunk = 256;
+  static constexpr size_t kWallPrefetch = 8;           // listed spheres ahead, in the wall pass
+  static constexpr size_t kPairPrefetch = 16;          // pairs ahead, in the touching test
+  static constexpr size_t kPrefetchMinSpheres = 4096;  // fewer: the arrays are in cache
   // Pair n's touching flag from today's positions (a contact that ended forgets its history).
   bool update_touching(size_t n, int history_size);
   // Which of pairs [n0, n1) touch (their indices into `touching`, returns how many); those that
