@@ -432,7 +432,8 @@ void World::rebuild_neighbours() {
     }
   };
   const int listed = head[ncell];
-  const bool threaded = threads_allowed() > 1 && static_cast<size_t>(listed) >= kParallelMinBodies;
+  const bool threaded =
+      threads_allowed() > 1 && static_cast<size_t>(listed) >= settings_.parallel_min_spheres;
   if (threaded) {
     const int parts = 8 * static_cast<int>(threads_allowed());
     std::vector<std::vector<Pair>> part(parts);

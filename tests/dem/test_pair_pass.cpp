@@ -64,8 +64,9 @@ void expect_identical(const dem::World& a, const dem::World& b) {
 
 TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
   dem::WorldSettings s = testdem::settings(2e-5);
-  s.parallel_min_pairs = 0;   // threads on every pair pass when there are threads
-  s.spatial_min_spheres = 0;  // and the slots in space's order once the pile is dense
+  s.parallel_min_pairs = 0;    // threads on every pair pass when there are threads
+  s.parallel_min_spheres = 0;  // and on every rebuild's search for pairs
+  s.spatial_min_spheres = 0;   // and the slots in space's order once the pile is dense
   dem::World one(dem::ContactLaw::from_params(law()), s),
       two(dem::ContactLaw::from_params(law()), s);
   build(one);

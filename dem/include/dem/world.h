@@ -91,6 +91,9 @@ struct WorldSettings {
   // The pair pass runs on threads only for at least this many pairs: below, waking them costs
   // more than the pass. The result is the same either way, bit for bit.
   size_t parallel_min_pairs = 16384;
+  // The neighbour-list rebuild searches the cells for pairs on threads from this many spheres
+  // on (each thread a run of cells, joined in cell order): the same list either way.
+  size_t parallel_min_spheres = 4096;
   // The pair pass reads the spheres in space's order (cell by cell) from this many spheres on,
   // when they have at least two pairs each. The pairs then come in another order, so the force
   // sums do too: the result differs in the last bits (either is the same on any thread count).
