@@ -983,9 +983,11 @@ void World::add_wall_contacts() {
     }
     const WallList* list = current && settings_.wall_lists ? &wall_lists_[wi] : nullptr;
     const size_t count = list ? list->spheres.size() : pos_.size();
+    // (Decided once per wall: the contacts below write to the world, so the compiler cannot.)
+    const bool ask_ahead = list && pos_.size() >= kPrefetchMinSpheres;
     for (size_t c = 0; c < count; ++c) {
       const size_t k = list ? list->spheres[c] : c;
-      if (list && c + kWallPrefetch < count && pos_.size() >= kPrefetchMinSpheres) {
+      if (ask_ahead && c + kWallPrefetch < count) {
         // A list in sphere order is scattered through the sphere arrays when the spheres are
         // not in space's order (a pour): a cache miss in each array per sphere, one after the
         // other. Asked for ahead, they overlap.
