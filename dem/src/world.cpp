@@ -491,7 +491,8 @@ void World::rebuild_neighbours() {
     const int bi = sphere_body_[k];
     sphere_slot_[k] = a;
     if (spatial) slot_x_[a][3] = radius_[k];
-    slot_const_[a] = {radius_[k], fixed_[bi] ? 0.0 : 1.0 / bodies_[bi].mass_kg, spatial ? a : bi};
+    slot_const_[a] = {radius_[k], fixed_[bi] ? 0.0 : 1.0 / bodies_[bi].mass_kg, spatial ? a : bi,
+                      kin_from_body(bi)};
   }
   for (Pair& p : pairs_) p.a = sphere_slot_[p.i], p.b = sphere_slot_[p.j];
   // In slot order, so the pass walks the slots forward.
@@ -619,6 +620,7 @@ void World::load_body(size_t i, const Eigen::Vector3d* omega) {
   Body& b = bodies_[i];
   b.force = b.mass_kg * settings_.gravity_m_s2;
   b.torque.setZero();
+  if (kin_from_body(i)) return;  // its slot reads the body (SlotConst::from_body)
   const Eigen::Vector3d w = omega ? *omega : fixed_[i] ? fixed_omega_[i] : b.omega();
   if (!spatial_slots_) {
     kin_[i] = {b.x, b.v, w};
@@ -782,10 +784,18 @@ size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
   return count;
 }
 
+inline World::SlotKin World::slot_kin(const SlotConst& c) const {
+  if (!c.from_body) return kin_[c.kin];
+  // What load_body would have copied for a lone sphere: its angular velocity is L / I, divided
+  // as drift_body and Body::omega divide it (the same bits).
+  const Body& b = bodies_[c.kin];
+  return {b.x, b.v, b.L / b.principal_moments_kgm2[0]};
+}
+
 void World::pair_contact(size_t n, PairForce& out) {
   const Pair& p = pairs_[n];
   const SlotConst &Ac = slot_const_[p.a], &Bc = slot_const_[p.b];
-  const SlotKin &A = kin_[Ac.kin], &B = kin_[Bc.kin];
+  const SlotKin A = slot_kin(Ac), B = slot_kin(Bc);
   // The centres: in the slots when those are in space's order, else the spheres' own.
   const Eigen::Vector3d xa = spatial_slots_ ? Eigen::Vector3d(slot_x_[p.a].head<3>()) : pos_[p.i];
   const Eigen::Vector3d xb = spatial_slots_ ? Eigen::Vector3d(slot_x_[p.b].head<3>()) : pos_[p.j];
@@ -1008,7 +1018,7 @@ void World::add_wall_contacts() {
       // One contact of this sphere with the wall.
       auto touch = [&](const Hit& h) {
         const int kb = slot_const_[a].kin;
-        const SlotKin& B = kin_[kb];
+        const SlotKin B = slot_kin(slot_const_[a]);
         if (h.overlap > settings_.max_overlap_fraction * r) {
           std::ostringstream m;
           m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body "
@@ -1385,6 +1395,7 @@ void World::load_state(const State& s) {
   active_ = s.active;
   fixed_ = s.fixed;
   fixed_omega_ = s.fixed_omega_rad_s;
+  classify_bodies();  // (before the rebuild: a slot's from_body follows it)
   energy_started_ = false;
   time_ = s.time_s;
   steps_ = s.steps;
@@ -1412,7 +1423,6 @@ void World::load_state(const State& s) {
   wall_history_.clear();
   wall_order_.clear();
   for (const auto& [k, v] : s.wall_history) wall_history_[k] = WallContact{v, steps_};
-  classify_bodies();
 }
 
 void World::classify_bodies() {

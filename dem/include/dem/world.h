@@ -209,11 +209,19 @@ class World {
     Eigen::Vector3d xb, v, w;  // the body's centre of mass, velocity and angular velocity
   };
   // What does not change between rebuilds, per slot: radius, the body's inverse mass (0 for one
-  // moving with prescribed velocity), and where its kinematics are in kin_.
+  // moving with prescribed velocity), where its kinematics and force sums are (kin_'s index), and
+  // whether the kinematics are read from the body itself instead (a lone sphere while the slots
+  // keep the spheres' own order: x, v and L / I are the body's, so kin_ would be a copy, written
+  // every step for every sphere and read only for those in contact; without it a pour's first
+  // 4,000 steps took 0.94 of the time).
   struct SlotConst {
     double r, inv_mass_per_kg;
     int kin;
+    bool from_body;
   };
+  // A slot's body kinematics (see SlotConst), and whether body i's are read from it.
+  SlotKin slot_kin(const SlotConst& c) const;
+  bool kin_from_body(size_t i) const { return !spatial_slots_ && i < lone_.size() && lone_[i]; }
   // The threaded pass stores each contact's result; they are then summed per accumulator in pair
   // order, the order in which the serial pass adds them, so the forces do not depend on threads.
   struct PairForce {
