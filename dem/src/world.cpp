@@ -505,6 +505,9 @@ void World::rebuild_neighbours() {
     tbb::parallel_sort(pairs_.begin(), pairs_.end(), slot_order);
   else
     std::sort(pairs_.begin(), pairs_.end(), slot_order);
+  pair_sum_r_.resize(spatial ? 0 : pairs_.size());
+  for (size_t n = 0; n < pair_sum_r_.size(); ++n)
+    pair_sum_r_[n] = slot_const_[pairs_[n].a].r + slot_const_[pairs_[n].b].r;
   // The pairs and slots depend only on the positions at this rebuild: deterministic, and a
   // checkpoint keeps those positions so a resumed run rebuilds the same.
   pair_history_.assign(pairs_.size() * H, 0.0);
@@ -746,7 +749,7 @@ inline bool World::update_touching(size_t n, int H) {
     dist2 = (B - A).head<3>().squaredNorm(), sum = A[3] + B[3];
   } else {
     dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm();
-    sum = slot_const_[p.a].r + slot_const_[p.b].r;
+    sum = pair_sum_r_[n];
   }
   // Both tests and the flag by arithmetic on bools, not branches: touching or not is a coin
   // toss in a dense bed, and a mispredicted branch per pair cost more than the test.
@@ -771,7 +774,6 @@ size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
         __builtin_prefetch(&slot_x_[q.b]);
       } else {
         __builtin_prefetch(&pos_[q.j]);
-        __builtin_prefetch(&slot_const_[q.b]);
       }
       touching[count] = n;
       count += update_touching(n, H);

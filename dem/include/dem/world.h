@@ -314,6 +314,9 @@ class World {
   std::vector<Eigen::Vector4d> slot_x_;  // sphere centre (world) and radius (spatial slots only)
   std::vector<SlotKin> kin_;             // per slot (spatial slots), else per body
   std::vector<SlotConst> slot_const_;
+  // While the slots keep the spheres' own order: each pair's sum of radii, so that the touching
+  // test reads the pairs and these in order (a pair's second slot is anywhere in slot_const_).
+  std::vector<double> pair_sum_r_;
   bool spatial_slots_ = false;  // slots cell by cell (else in the spheres' own order)
   // The pair and wall forces summed where the kinematics are (kin_'s index: per slot, or per
   // body).
