@@ -109,9 +109,16 @@ inline void rotate_about(Eigen::Quaterniond& q, Eigen::Vector3d& Lb, const Eigen
 // The passes over the bodies stream it: three cache lines (see the struct).
 static_assert(sizeof(Body) == 192);
 
+namespace {
+// An isotropic body's world angular velocity, L / I. The one expression for the drift, the
+// contacts reading a lone sphere's body (World::slot_kin) and Body::omega: they must agree to
+// the bit.
+inline Eigen::Vector3d isotropic_omega(const Body& b) { return b.L / b.principal_moments_kgm2[0]; }
+}  // namespace
+
 Eigen::Vector3d Body::omega() const {
   const Eigen::Vector3d& I = principal_moments_kgm2;
-  if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) return L / I[0];
+  if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) return isotropic_omega(*this);
   const Eigen::Matrix3d R = q.toRotationMatrix();
   const Eigen::Vector3d Lb = R.transpose() * L;
   return R * Lb.cwiseQuotient(principal_moments_kgm2);
@@ -788,10 +795,9 @@ size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
 
 inline World::SlotKin World::slot_kin(const SlotConst& c) const {
   if (!c.from_body) return kin_[c.kin];
-  // What load_body would have copied for a lone sphere: its angular velocity is L / I, divided
-  // as drift_body and Body::omega divide it (the same bits).
+  // What load_body would have copied for a lone sphere.
   const Body& b = bodies_[c.kin];
-  return {b.x, b.v, b.L / b.principal_moments_kgm2[0]};
+  return {b.x, b.v, isotropic_omega(b)};
 }
 
 void World::pair_contact(size_t n, PairForce& out) {
@@ -1169,7 +1175,7 @@ double World::drift_body(size_t i) {
     if (b.L.squaredNorm() != 0) turn_isotropic(b, dt_);
     const int k = b.first_sphere;
     pos_[k] = b.x;
-    omega = b.L / b.principal_moments_kgm2[0];
+    omega = isotropic_omega(b);
     load_body(i, &omega);
     return (pos_[k] - pos_at_build_[k]).squaredNorm();
   }
