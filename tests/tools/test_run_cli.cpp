@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -34,6 +35,27 @@ std::string chromium(const std::string& profile, const std::string& args) {
          "--disable-background-networking --disable-component-update --disable-sync "
          "--user-data-dir='" +
          profile + "' " + args;
+}
+
+// RFC 4648 base64 decoded (the report inlines its images as data: URIs); "" for a character
+// outside the alphabet.
+std::string decode_base64(const std::string& s) {
+  const std::string t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  uint32_t acc = 0;
+  int bits = 0;
+  for (char c : s) {
+    if (c == '=') break;
+    const size_t v = t.find(c);
+    if (v == std::string::npos) return "";
+    acc = (acc << 6 | static_cast<uint32_t>(v)) & 0xFFFFFF;
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((acc >> bits) & 0xFF));
+    }
+  }
+  return out;
 }
 
 // What a run computed, by relative path: every JSON output without its wall-clock times (which
@@ -95,6 +117,14 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithTheNumbersOfItsJsonAndAKilledRunRe
   const std::string html = testshapes::slurp(out + "/report.html");
   ASSERT_FALSE(html.empty()) << r.err;
   EXPECT_NE(html.find("open_mesh.stl"), std::string::npos) << "the bad scan is listed";
+  // An inlined plot is its PNG file byte for byte (decoded here by a decoder of the test's own).
+  const std::string inlined = "alt='volume error against N' src='data:image/png;base64,";
+  const size_t plot_at = html.find(inlined);
+  ASSERT_NE(plot_at, std::string::npos);
+  const size_t b64_at = plot_at + inlined.size();
+  const std::string plot_png = testshapes::slurp(out + "/volume_error.png");
+  ASSERT_GT(plot_png.size(), 1000u);
+  EXPECT_EQ(decode_base64(html.substr(b64_at, html.find('\'', b64_at) - b64_at)), plot_png);
 
   // The page in Chromium: a screenshot, and the DOM after the load event.
   ASSERT_TRUE(std::filesystem::exists(kChromium)) << "the chromium package is needed";
