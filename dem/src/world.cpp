@@ -48,9 +48,14 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
 uint64_t pair_key(int i, int j) {
   return (static_cast<uint64_t>(i) << 32) | static_cast<uint32_t>(j);
 }
+// A wall contact's history is found by sphere, wall and feature (its triangle) packed in 64
+// bits: 32 for the sphere, 12 for the wall, 20 for the triangle. Beyond these counts two
+// contacts would share one shear spring, so add_wall refuses them.
+constexpr size_t kMaxWalls = size_t(1) << 12, kMaxWallTriangles = size_t(1) << 20;
 uint64_t wall_key(int sphere, int wall, int feature) {
-  return (static_cast<uint64_t>(sphere) << 32) | (static_cast<uint64_t>(wall & 0xFFF) << 20) |
-         static_cast<uint64_t>(feature & 0xFFFFF);
+  return (static_cast<uint64_t>(sphere) << 32) |
+         (static_cast<uint64_t>(wall & (kMaxWalls - 1)) << 20) |
+         static_cast<uint64_t>(feature & (kMaxWallTriangles - 1));
 }
 
 // The turn per step is about 1e-4 rad, where the Taylor series of sin and cos are exact to far
@@ -239,6 +244,13 @@ int World::add_wall(const Wall& w) {
   if (c.kind == Wall::Kind::cylinder && !(c.radius_m > 0))
     throw DemError("a cylinder's radius must be positive", "");
   if (c.friction < 0) throw DemError("wall friction must not be negative", "use 0 to 2");
+  if (walls_.size() >= kMaxWalls)
+    throw DemError("more than " + std::to_string(kMaxWalls) + " walls",
+                   "join walls into triangle walls (one mesh holds many faces)");
+  if (c.triangles.size() > kMaxWallTriangles)
+    throw DemError("a triangle wall has " + std::to_string(c.triangles.size()) +
+                       " triangles, more than " + std::to_string(kMaxWallTriangles),
+                   "decimate the mesh to fewer triangles");
   walls_.push_back(c);
   return static_cast<int>(walls_.size()) - 1;
 }

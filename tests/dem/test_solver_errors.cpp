@@ -126,3 +126,31 @@ TEST(SolverErrors, AWorldWithoutBodiesStillAdvancesInTime) {
   EXPECT_NEAR(w.time_s(), 0.01, w.dt_s());
   EXPECT_GT(w.dt_s(), 0);
 }
+
+// A wall contact's shear spring is found by sphere, wall and triangle packed in 64 bits (12 for
+// the wall, 20 for the triangle); beyond those counts two contacts would share one spring.
+TEST(SolverErrors, MoreWallsOrWallTrianglesThanContactKeysHoldAreRefused) {
+  dem::World w(
+      dem::ContactLaw::from_params(testdem::contact({{"normal", "linear"}, {"kn_N_m", 1e5}})),
+      testdem::settings(1e-6));
+  dem::Wall big;
+  big.kind = dem::Wall::Kind::triangles;
+  big.triangles.resize((size_t(1) << 20) + 1);
+  try {
+    w.add_wall(big);
+    FAIL() << "a wall of 2^20 + 1 triangles was accepted";
+  } catch (const dem::DemError& e) {
+    EXPECT_EQ(std::string(e.what()), "a triangle wall has 1048577 triangles, more than 1048576");
+    EXPECT_NE(e.hint().find("decimate"), std::string::npos);
+  }
+  big.triangles.resize(size_t(1) << 20);
+  EXPECT_EQ(w.add_wall(big), 0);  // exactly 2^20 fit
+  dem::Wall plane;
+  for (int k = 1; k < 4096; ++k) ASSERT_EQ(w.add_wall(plane), k);
+  try {
+    w.add_wall(plane);
+    FAIL() << "a 4097th wall was accepted";
+  } catch (const dem::DemError& e) {
+    EXPECT_EQ(std::string(e.what()), "more than 4096 walls");
+  }
+}
