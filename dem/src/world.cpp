@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
@@ -235,6 +236,14 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
 }
 
 int World::add_wall(const Wall& w) {
+  // The counts first: a mesh wall is not copied only to be refused.
+  if (walls_.size() >= kMaxWalls)
+    throw DemError("more than " + std::to_string(kMaxWalls) + " walls",
+                   "join walls into triangle walls (one mesh holds many faces)");
+  if (w.triangles.size() > kMaxWallTriangles)
+    throw DemError("a triangle wall has " + std::to_string(w.triangles.size()) +
+                       " triangles, more than " + std::to_string(kMaxWallTriangles),
+                   "decimate the mesh to fewer triangles");
   Wall c = w;
   if (c.kind != Wall::Kind::triangles) {
     if (!(c.normal.norm() > 0))
@@ -244,14 +253,7 @@ int World::add_wall(const Wall& w) {
   if (c.kind == Wall::Kind::cylinder && !(c.radius_m > 0))
     throw DemError("a cylinder's radius must be positive", "");
   if (c.friction < 0) throw DemError("wall friction must not be negative", "use 0 to 2");
-  if (walls_.size() >= kMaxWalls)
-    throw DemError("more than " + std::to_string(kMaxWalls) + " walls",
-                   "join walls into triangle walls (one mesh holds many faces)");
-  if (c.triangles.size() > kMaxWallTriangles)
-    throw DemError("a triangle wall has " + std::to_string(c.triangles.size()) +
-                       " triangles, more than " + std::to_string(kMaxWallTriangles),
-                   "decimate the mesh to fewer triangles");
-  walls_.push_back(c);
+  walls_.push_back(std::move(c));
   return static_cast<int>(walls_.size()) - 1;
 }
 
