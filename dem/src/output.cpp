@@ -33,8 +33,11 @@ void append_rows(std::FILE* f, const World& w) {
   }
 }
 
+// Steps between outputs. An interval far beyond the run (1e300 s) overflowed llround, whose
+// result then made a row every step: capped at 1e15 steps, beyond any run's length (the scenario
+// allows 1e12), the output comes at the run's start and end alone.
 int64_t every(double interval, double dt) {
-  return std::max<int64_t>(1, std::llround(interval / dt));
+  return std::max<int64_t>(1, std::llround(std::min(interval / dt, 1e15)));
 }
 
 }  // namespace

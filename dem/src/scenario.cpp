@@ -1,6 +1,7 @@
 #include "dem/scenario.h"
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "clumplib/library_io.h"
@@ -149,6 +150,10 @@ BodySpec read_body(const Params& p) {
   return b;
 }
 
+// The most steps a scenario may run: far beyond any run's reach (a day at 1e7 steps a second
+// is 1e12), and well inside the 64-bit step counts and their arithmetic.
+constexpr double kMaxSteps = 1e12;
+
 // A body wholly behind a plane wall, or wholly outside a cylinder, is outside the domain.
 void check_inside(const World& w) {
   for (size_t k = 0; k < w.sphere_count(); ++k) {
@@ -238,10 +243,26 @@ Scenario build_scenario(const Params& p) {
     sc.output.checkpoint_interval_s = o->number("checkpoint_interval_s", 0.0);
     if (!(sc.output.interval_s > 0))
       throw DemError(o->where_of("interval_s") + ": must be positive", "");
+    // (A negative interval was taken as none, or as the default, without a word.)
+    for (const char* k : {"vtk_interval_s", "checkpoint_interval_s"})
+      if (o->has(k) && !(o->number(k) >= 0))
+        throw DemError(o->where_of(k) + ": must be positive",
+                       "0, or leave it out, for the default");
   }
   if (sc.output.checkpoint_interval_s <= 0) sc.output.checkpoint_interval_s = sc.duration_s / 10;
   p.reject_unused();
   sc.world->prepare();
+  // The run counts its steps in 64-bit integers: a duration of 1e30 s (an exponent's typo) made
+  // the count overflow, and the run ended at once, with no step and no error; a duration of
+  // less than half a step ran no step either.
+  const double steps = sc.duration_s / sc.world->dt_s();
+  if (!(steps >= 0.5) || !(steps <= kMaxSteps)) {
+    std::ostringstream m;
+    m << p.where_of("duration_s") << ": " << sc.duration_s << " s is " << steps << " steps of "
+      << sc.world->dt_s() << " s, "
+      << (steps < 0.5 ? "less than one" : "more than " + std::to_string(int64_t(kMaxSteps)));
+    throw DemError(m.str(), "check the duration's unit and exponent");
+  }
   check_inside(*sc.world);
   sc.world->start();
   return sc;

@@ -772,9 +772,11 @@ inline bool World::update_touching(size_t n, int H) {
     dist2 = (pos_[p.j] - pos_[p.i]).squaredNorm();
     sum = pair_sum_r_[n];
   }
-  // Both tests and the flag by arithmetic on bools, not branches: touching or not is a coin
-  // toss in a dense bed, and a mispredicted branch per pair cost more than the test.
-  const bool t = (dist2 < sum * sum) & (dist2 > 0);
+  // The flag by arithmetic on bools, not branches: touching or not is a coin toss in a dense
+  // bed, and a mispredicted branch per pair cost more than the test. Two spheres of two bodies
+  // at one centre touch (the overlap check then refuses them: their overlap is both radii);
+  // they used to be left out, and passed through each other without a force.
+  const bool t = dist2 < sum * sum;
   if (p.touching && !t)  // the contact ended: it forgets its history
     std::fill(pair_history_.data() + n * H, pair_history_.data() + (n + 1) * H, 0.0);
   p.touching = t;

@@ -138,6 +138,14 @@ def entries():
     add("scenario", "body_behind_wall", "a body that starts outside the domain",
         edited(SCENARIO, ["bodies", 0, "position_m"], [0, 0, -0.5]))
     add("scenario", "negative_duration", "a negative duration", edited(SCENARIO, ["duration_s"], -1))
+    add("scenario", "duration_too_long", "a duration of more steps than a run may count (1e30 s)",
+        edited(SCENARIO, ["duration_s"], 1e30))
+    add("scenario", "duration_below_step", "a duration shorter than one time step",
+        edited(SCENARIO, ["duration_s"], 1e-7))
+    add("scenario", "negative_checkpoint_interval", "a negative checkpoint interval",
+        edited(SCENARIO, ["output", "checkpoint_interval_s"], -1))
+    add("scenario", "coincident_bodies", "two bodies created at one centre",
+        edited(SCENARIO, ["bodies"], SCENARIO["bodies"] * 2))
     add("scenario", "zero_radius", "a sphere of zero radius",
         edited(SCENARIO, ["bodies", 0, "spheres_m", 0, 3], 0))
     add("scenario", "short_vector", "a position with two components",

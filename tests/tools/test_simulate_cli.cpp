@@ -98,6 +98,18 @@ TEST(SimulateCli, BadScenariosGetOneClearErrorAndExitCodeTwo) {
       {edit([](nlohmann::json& j) { j["contact"]["normal"] = "springy"; }),
        "unknown normal model 'springy'"},
       {edit([](nlohmann::json& j) { j.erase("duration_s"); }), "missing key 'duration_s'"},
+      // Too many steps for the step count (it overflowed: no step ran, exit 0), and less than
+      // one step (none ran).
+      {edit([](nlohmann::json& j) { j["duration_s"] = 1e30; }),
+       "/duration_s: 1e+30 s is 1e+36 steps of 1e-06 s, more than 1000000000000"},
+      {edit([](nlohmann::json& j) { j["duration_s"] = 1e-7; }),
+       "/duration_s: 1e-07 s is 0.1 steps of 1e-06 s, less than one"},
+      {edit([](nlohmann::json& j) { j["output"]["vtk_interval_s"] = -1; }),
+       "/output/vtk_interval_s: must be positive"},
+      // A second ball at the first one's centre: the overlap is both radii (it was not seen,
+      // and the two passed through each other).
+      {edit([](nlohmann::json& j) { j["bodies"].push_back(j["bodies"][0]); }),
+       "overlap of 200 % of a sphere's radius between body 0 and body 1 at t = 0 s"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     SCOPED_TRACE(cases[i].second);
