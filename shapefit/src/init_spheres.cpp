@@ -11,7 +11,7 @@ namespace shapefit {
 InitMethod parse_init_method(const std::string& name) {
   if (name == "random") return InitMethod::random;
   if (name == "distance") return InitMethod::distance;
-  throw std::invalid_argument("unknown init method '" + name + "' (use random or distance)");
+  throw std::invalid_argument("unknown init method '" + name + "'");
 }
 
 std::string init_method_name(InitMethod m) {

@@ -50,7 +50,10 @@ TEST(FitCli, BadSphereCountsDensitiesAndUnitsAreClearErrors) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"-n 0", "error: -n: the number of spheres must be between 1 and 1000, not 0"},
       {"-n 5000", "error: -n: the number of spheres must be between 1 and 1000, not 5000"},
-      {"-n 10 --density -3", "error: --density: must be a positive density"},
+      {"-n 10 --density -3", "error: --density: must be 100 to 30000 kg/m3"},
+      // 2.61 (g/cm3): the library file would refuse it.
+      {"-n 10 --density 2.61", "error: --density: must be 100 to 30000 kg/m3"},
+      {"-n 1e3", "error: rockclump fit: Could not convert: --spheres = 1e3"},
       {"-n 10 --unit furlong", "error: --unit: unit 'furlong' is not understood"},
       {"-n 10 --init magic", "error: --init: unknown init method 'magic'"},
       {"--tolerance 0", "error: --tolerance: must be a percentage between 0 and 100"},

@@ -45,3 +45,21 @@ TEST(LibraryCli, ShowRefusesABadLibraryNamingTheField) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("material: missing"), std::string::npos) << r.err;
 }
+
+// A library is written only if its own reader would take it: a density in g/cm3 (2.61) is
+// refused before any fit, and nothing is written (it used to write a library that `library show`
+// then refused).
+TEST(LibraryCli, BuildRefusesADensityTheLibraryFileCannotHold) {
+  testshapes::TempDir d;
+  const std::string rock = std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/rock_01_equant.stl";
+  for (const char* rho : {"2.61", "50", "40000"}) {
+    SCOPED_TRACE(rho);
+    const auto r = testshapes::run_rockclump("library build '" + rock + "' -n 3 --density " + rho +
+                                             " -o '" + d.file("lib.json") + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err,
+              "error: --density: must be 100 to 30000 kg/m3 (check the unit; rock is about "
+              "2600)\n");
+    EXPECT_FALSE(std::filesystem::exists(d.file("lib.json")));
+  }
+}

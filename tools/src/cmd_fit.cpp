@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "clumplib/Library.h"
 #include "clumplib/atomic_write.h"
 #include "commands.h"
 #include "json_params.h"
@@ -60,8 +61,9 @@ Runner add_fit(CLI::App& app) {
                  "e.g. -n 10");
     if (tol->count() && !(a->tolerance > 0 && a->tolerance < 100))
       return bad("--tolerance", "must be a percentage between 0 and 100", "e.g. --tolerance 5");
-    if (!(a->density > 0) || !std::isfinite(a->density))
-      return bad("--density", "must be a positive density in kg/m3", "rock is about 2600");
+    if (!(a->density >= clumplib::kMinParticleDensity_kg_m3 &&
+          a->density <= clumplib::kMaxParticleDensity_kg_m3))
+      return bad("--density", "must be 100 to 30000 kg/m3", "check the unit; rock is about 2600");
     meshio::Unit unit;
     shapefit::FitOptions o;
     try {
@@ -70,7 +72,7 @@ Runner add_fit(CLI::App& app) {
     } catch (const meshio::MeshError& e) {
       return bad("--unit", e.what(), e.hint());
     } catch (const std::invalid_argument& e) {
-      return bad("--init", e.what(), "random or distance");
+      return bad("--init", e.what(), "use random or distance");
     }
     o.init.seed = a->seed;
     o.density_kg_m3 = a->density;

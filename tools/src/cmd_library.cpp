@@ -176,8 +176,11 @@ Runner add_library(CLI::App& app) {
     Ns.erase(std::unique(Ns.begin(), Ns.end()), Ns.end());
     if (Ns.empty())
       return print_error("-n", "no sphere counts given", "e.g. -n 10,35,75"), kExitBadInput;
-    if (!(a->density > 0))
-      return print_error("--density", "must be positive", "rock is about 2600 kg/m3"),
+    // (A library written at 50 kg/m3 was refused by its own reader.)
+    if (!(a->density >= clumplib::kMinParticleDensity_kg_m3 &&
+          a->density <= clumplib::kMaxParticleDensity_kg_m3))
+      return print_error("--density", "must be 100 to 30000 kg/m3",
+                         "check the unit; rock is about 2600"),
              kExitBadInput;
     meshio::Unit unit;
     try {

@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 #include <map>
+#include <string>
 
 #include "cli_common.h"
 #include "clumplib/atomic_write.h"
@@ -33,8 +34,18 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : rockclump_cli::kExitBadInput;
+    // --help and the like print what was asked for; a command line that does not parse gets
+    // one line, as every other bad input does (CLI11's own exit printed two, without "error:").
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::string command = "rockclump";
+    for (const CLI::App* sub : app.get_subcommands({}))
+      if (sub->parsed()) command += " " + sub->get_name();
+    std::string what = e.what();
+    if (command == "rockclump" && argc > 1 && argv[1][0] != '-')
+      what = std::string("unknown command '") + argv[1] + "'";
+    std::cerr << "error: " << command << ": " << what << " (" << command << " --help lists the "
+              << (command == "rockclump" ? "commands" : "options") << ")\n";
+    return rockclump_cli::kExitBadInput;
   }
   for (auto& [sub, run] : runners)
     if (sub->parsed()) {

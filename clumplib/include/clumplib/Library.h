@@ -11,6 +11,10 @@ namespace clumplib {
 
 constexpr int kLibraryVersion = 1;
 
+// A particle density outside 100..30000 kg/m3 (pumice to osmium's 22590) is a unit's mistake
+// (g/cm3, say): the library file refuses it, and so does every command that writes one.
+constexpr double kMinParticleDensity_kg_m3 = 100, kMaxParticleDensity_kg_m3 = 30000;
+
 struct TemplateClump {
   int spheres = 0;  // N requested
   Clump clump;      // body frame

@@ -45,8 +45,6 @@ using RollingFn = Eigen::Vector3d (*)(const ContactInput&, const NormalOut&, dou
 // Upper limits of the physical inputs (a value beyond is a unit mistake, not a material):
 // stiffer than 1e10 N/m or 1e13 Pa (diamond is 1.2e12 Pa), friction above 10 (84 degrees).
 constexpr double kMaxStiffness_N_m = 1e10, kMaxModulus_Pa = 1e13, kMaxFriction = 10;
-// Particle densities outside 100..30000 kg/m3 (osmium is 22590).
-constexpr double kMinDensity_kg_m3 = 100, kMaxDensity_kg_m3 = 30000;
 
 struct CoefficientSpec {
   const char* key = "";  // e.g. "kn_N_m"
