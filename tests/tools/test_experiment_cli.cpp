@@ -106,6 +106,27 @@ TEST(ExperimentCli, BadSettingsGetOneErrorLineBeforeAnythingRuns) {
             "docs/experiments.md)\n");
   EXPECT_EQ(err("tunnel --set diameter_mm=wide"),
             "error: --set diameter_mm=wide: must be a number (e.g. 0.5)\n");
+  EXPECT_EQ(err("bake"),
+            "error: bake: unknown experiment (one of: fill, repose, compression, wall-friction, "
+            "hopper, roll-off, platen, tunnel)\n");
+}
+
+// A box scaled to three clumps is narrower than the largest rock: the error line (after the
+// progress line) says how far the pour got and how large the rock is beside the box.
+TEST(ExperimentCli, APourIntoABoxTooSmallForItsRocksSaysHowFarItGotAndHowLargeTheyAre) {
+  testshapes::TempDir d;
+  const std::string lib = library(d), props = d.write("props.json", kProps);
+  const auto r = testshapes::run_rockclump("experiment fill --particles 3 --library '" + lib +
+                                           "' --props '" + props + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  const std::string& tiny = r.err;
+  EXPECT_NE(tiny.find(" of the 3 needed are in after 3 s of pouring (the pouring region is "),
+            std::string::npos)
+      << tiny;
+  EXPECT_NE(tiny.find("(a container scaled to a few clumps can be too small for them: raise "
+                      "--particles, or use a larger container)\n"),
+            std::string::npos)
+      << tiny;
 }
 
 TEST(SweepCli, AGridOfWallFrictionsGivesATableAndAPlot) {

@@ -174,3 +174,50 @@ TEST(WriteFailures, AReadOnlyOutputFolderIsRefusedAndWhatItHoldsIsUntouched) {
   EXPECT_EQ(contents(ro), before);
   fs::permissions(ro, fs::perms::owner_all);
 }
+
+// An output that cannot be made is refused before the work that would fill it, not after it:
+// a sweep, a study or a calibration can run for hours (they used to end in a filesystem error,
+// with every run lost). Folders under a plain file cannot be created; files in a folder that does
+// not exist cannot be written. One line each, exit 2, and no run begins (no progress line).
+TEST(WriteFailures, AnOutputThatCannotBeMadeIsRefusedBeforeAnyRunBegins) {
+  testshapes::TempDir d;
+  const std::string plain = d.write("plain", "a file, not a folder\n");
+  const std::string lib = d.file("lib.json");
+  ASSERT_EQ(
+      testshapes::run_rockclump("library build '" + kRock + "' -n 3 -o '" + lib + "'").exit_code,
+      0);
+  const std::string props = d.write("props.json", R"({"particle_density_kg_m3": 2610,
+    "mass_model": "mesh", "spheres_per_clump": 3, "contact": {"normal": "linear",
+    "kn_N_m": 6.2e5, "ks_N_m": 6.2e5, "friction": 0.9, "damping_ratio": 0.23,
+    "rolling": {"model": "none"}}, "wall": {"friction": 0.6}})");
+  const std::string measured = std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/study/measured.json";
+  const std::string folder = plain + "/out", file = d.file("missing/out.json");
+  const std::string with = " --library '" + lib + "' --props '" + props + "' --particles 20 ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"experiment fill" + with + "-o '" + folder + "'",
+       folder + ": cannot create the output folder: Not a directory (check permissions)"},
+      {"sweep fill" + with + "--vary contact.friction=0.5,0.6 -o '" + folder + "'",
+       folder + ": cannot create the output folder: Not a directory (check permissions)"},
+      {"study clump-accuracy --library '" + lib + "' --props '" + props + "' -o '" + folder + "'",
+       folder + ": cannot create the output folder: Not a directory (check permissions)"},
+      {"measure" + with + "-o '" + file + "'", file + ": cannot be written: its folder " +
+                                                   d.file("missing") +
+                                                   " does not exist (create it first)"},
+      {"calibrate --measured '" + measured + "' --library '" + lib + "' -o '" + file + "'",
+       file + ": cannot be written: its folder " + d.file("missing") +
+           " does not exist (create it first)"},
+      {"diagnose --measured '" + measured + "' --library '" + lib + "' -o '" + file + "'",
+       file + ": cannot be written: its folder " + d.file("missing") +
+           " does not exist (create it first)"},
+      {"library build '" + kRock + "' -n 3 -o '" + file + "'",
+       file + ": cannot be written: its folder " + d.file("missing") +
+           " does not exist (create it first)"},
+  };
+  for (const auto& [args, msg] : cases) {
+    SCOPED_TRACE(args);
+    const auto r = testshapes::run_rockclump(args);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "error: " + msg + "\n");
+  }
+  EXPECT_FALSE(fs::exists(d.file("missing")));
+}

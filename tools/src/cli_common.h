@@ -1,5 +1,11 @@
 // Shared by the rockclump subcommands: error lines and exit codes. No physics, no geometry.
 #pragma once
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -26,6 +32,52 @@ inline void print_located_error(const std::string& what, const std::string& hint
   std::cerr << "error: " << what;
   if (!hint.empty()) std::cerr << " (" << hint << ")";
   std::cerr << "\n";
+}
+
+// Whether a file can be created in `folder`: a scratch file made and removed there. Returns 0 or
+// the errno of the failure.
+inline int folder_write_errno(const std::filesystem::path& folder) {
+  const std::string probe =
+      (folder / (".rockclump-write-check." + std::to_string(::getpid()))).string();
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (fd < 0) return errno;
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return 0;
+}
+
+// Checked before the work that fills them, so that hours of runs do not end in "cannot be
+// written": an output folder is made (with its parents) and written to; an output file's folder
+// must exist and take a file. Each prints its one error line and returns false when not.
+inline bool output_folder_ready(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    print_error(dir, "cannot create the output folder: " + ec.message(), "check permissions");
+    return false;
+  }
+  if (const int err = folder_write_errno(dir)) {
+    print_error(dir, std::string("cannot write in the output folder: ") + std::strerror(err),
+                "check permissions");
+    return false;
+  }
+  return true;
+}
+inline bool output_file_ready(const std::string& file) {
+  std::filesystem::path folder = std::filesystem::path(file).parent_path();
+  if (folder.empty()) folder = ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) {
+    print_error(file, "cannot be written: its folder " + folder.string() + " does not exist",
+                "create it first");
+    return false;
+  }
+  if (const int err = folder_write_errno(folder)) {
+    print_error(file, std::string("cannot be written: ") + std::strerror(err),
+                "check the folder's permissions");
+    return false;
+  }
+  return true;
 }
 
 // Reads a library file; prints its one error line and returns false when it cannot be used.

@@ -68,6 +68,7 @@ Runner add_calibrate(CLI::App& app) {
         names += (names.empty() ? "" : ", ") + std::string(e.name);
       if (!ext) return print_error("--extend", "unknown extension '" + a->extend + "'", names), 2;
     }
+    if (!output_file_ready(a->out)) return kExitBadInput;
     try {
       const nlohmann::json sc =
           apply_size_correction(lib, d, file_particles, o.lab, !a->no_size_correction);

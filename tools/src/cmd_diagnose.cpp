@@ -63,6 +63,7 @@ Runner add_diagnose(CLI::App& app) {
     o.candidates = a->candidates;
     o.surrogate_bend = a->surrogate_bend;
     o.lab.progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
+    if (!a->out.empty() && !output_file_ready(a->out)) return kExitBadInput;
     try {
       const nlohmann::json sc =
           apply_size_correction(lib, d, file_particles, o.lab, !a->no_size_correction);

@@ -53,6 +53,7 @@ Runner add_experiment(CLI::App& app) {
   c->add_flag("--json", a->json, "print the result as JSON");
   c->add_option("-o,--out", a->out, "folder for curves (CSV), VTK snapshots and the result");
   return [a]() -> int {
+    if (!known_experiment_or_report(a->name)) return kExitBadInput;
     dem::Properties props;
     if (!load_properties(a->props, props)) return kExitBadInput;
     clumplib::Library lib;
@@ -73,6 +74,7 @@ Runner add_experiment(CLI::App& app) {
     } catch (const dem::DemError& e) {
       return print_located_error(e.what(), e.hint()), kExitBadInput;
     }
+    if (!a->out.empty() && !output_folder_ready(a->out)) return kExitBadInput;
     o.progress = [](const std::string& what) { std::fprintf(stderr, "%s\n", what.c_str()); };
     dem::ExperimentResult r;
     try {

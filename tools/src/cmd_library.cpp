@@ -192,6 +192,7 @@ Runner add_library(CLI::App& app) {
     if (files.empty())
       return print_error(a->paths[0], "no scan files found", ".stl, .ply, .obj or .off"),
              kExitBadInput;
+    if (!output_file_ready(a->out)) return kExitBadInput;
     std::unique_ptr<tbb::global_control> limit;
     if (a->jobs > 0)
       limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,

@@ -63,6 +63,7 @@ Runner add_measure(CLI::App& app) {
     o.jobs = a->jobs;
     o.progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
     const std::vector<std::string> keys = a->responses.empty() ? default_responses() : a->responses;
+    if (!output_file_ready(a->out)) return kExitBadInput;
     try {
       const dem::MeasuredData d = dem::measure(lib, m, keys, o, a->noise_pct, a->noise_seed);
       clumplib::atomic_write(a->out, measured_json(d, a->particles).dump(1) + "\n");

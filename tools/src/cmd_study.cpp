@@ -67,6 +67,7 @@ Runner add_study(CLI::App& app) {
           }
           jobs.push_back(job);
         }
+    if (!a->out.empty() && !output_folder_ready(a->out)) return kExitBadInput;
     run_experiment_jobs(jobs, lib, a->particles, a->seeds, a->jobs);
     // The study's uncorrected figures (FACTS.md).
     const std::map<int, std::array<double, 4>> study = {{10, {2117.1, 51.8, 38.4, 2.15}},

@@ -104,6 +104,7 @@ Runner add_sweep(CLI::App& app) {
   c->add_option("-j,--jobs", a->jobs, "grid points at once (default: all cores)");
   c->add_option("-o,--out", a->out, "folder for sweep.csv, sweep.json, sweep.png")->required();
   return [a]() -> int {
+    if (!known_experiment_or_report(a->experiment)) return kExitBadInput;
     std::vector<Axis> axes;
     for (const auto& v : a->vary) {
       Axis ax;
@@ -154,6 +155,7 @@ Runner add_sweep(CLI::App& app) {
         return print_located_error(e.what(), e.hint()), kExitBadInput;
       }
     }
+    if (!output_folder_ready(a->out)) return kExitBadInput;
     run_experiment_jobs(jobs, lib, a->particles, a->seeds, a->jobs);
     std::ostringstream csv;
     nlohmann::json js = nlohmann::json::array();

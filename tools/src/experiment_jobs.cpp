@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -17,6 +18,13 @@ std::string experiment_names_text() {
   std::string names;
   for (const auto& n : dem::experiment_names()) names += (names.empty() ? "" : ", ") + n;
   return names;
+}
+
+bool known_experiment_or_report(const std::string& name) {
+  const auto names = dem::experiment_names();
+  if (std::find(names.begin(), names.end(), name) != names.end()) return true;
+  print_error(name, "unknown experiment", "one of: " + experiment_names_text());
+  return false;
 }
 
 nlohmann::json result_json(const dem::ExperimentResult& r) {

@@ -24,6 +24,9 @@ struct ExperimentJob {
 // The experiments' names, comma-separated, for a command's help (from dem's registry).
 std::string experiment_names_text();
 
+// Whether `name` is an experiment; prints `error: NAME: unknown experiment (one of: ...)` when not.
+bool known_experiment_or_report(const std::string& name);
+
 // One experiment's result as JSON: its scalars by name, clumps, simulated and wall seconds.
 nlohmann::json result_json(const dem::ExperimentResult& r);
 

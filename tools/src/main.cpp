@@ -1,6 +1,7 @@
 // rockclump: laser-scanned rock meshes to multi-sphere clumps and DEM bulk tests.
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <string>
@@ -54,6 +55,15 @@ int main(int argc, char** argv) {
       } catch (const clumplib::WriteError& e) {
         // A full disk or a read-only folder, wherever it struck: the file, what and a hint.
         rockclump_cli::print_located_error(e.what(), e.hint());
+        return rockclump_cli::kExitBadInput;
+      } catch (const std::filesystem::filesystem_error& e) {
+        // A folder not made or a file not moved, wherever it struck: the path first, as every
+        // bad input's line has it (it printed "error: experiment: filesystem error: ...").
+        std::string what = e.code().message();
+        const std::string w = e.what(), tag = "filesystem error: ";
+        if (w.rfind(tag, 0) == 0) what = w.substr(tag.size(), w.find(" [") - tag.size());
+        rockclump_cli::print_error(e.path1().empty() ? sub->get_name() : e.path1().string(), what,
+                                   "check the path and its permissions");
         return rockclump_cli::kExitBadInput;
       } catch (const std::exception& e) {
         std::cerr << "error: " << sub->get_name() << ": " << e.what() << "\n";

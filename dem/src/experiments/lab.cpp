@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <sstream>
 #include <unordered_map>
 
 #include "../vtk_snapshot.h"
@@ -193,8 +194,24 @@ void pour(Run& run, const clumplib::Library& lib, const Properties& props, int c
     }
     if (waited > 3.0) {
       if (have_enough) break;
-      throw DemError("no room to pour more clumps: the container is full to the insertion region",
-                     "pour fewer clumps (--particles) or use a larger container");
+      // Say how far the pour got and how large the clumps are beside the region: a container
+      // scaled to a handful of clumps (--particles 3) can be narrower than its largest rocks.
+      double largest_m = 0;
+      for (int i : candidates)
+        largest_m =
+            std::max(largest_m,
+                     2 * shape.size_scale *
+                         bounding_radius_m(*lib.templates[i].with_spheres(props.spheres_per_clump),
+                                           props.mass_model));
+      std::ostringstream m;
+      m.precision(3);
+      m << "no room to pour more clumps: " << done << " of the "
+        << (enough >= 0 ? static_cast<size_t>(enough) : order.size())
+        << " needed are in after 3 s of pouring (the pouring region is " << 1000 * narrowest
+        << " mm across, the largest clump " << 1000 * largest_m << " mm)";
+      throw DemError(m.str(),
+                     "a container scaled to a few clumps can be too small for them: raise "
+                     "--particles, or use a larger container");
     }
     run.world.run_until(run.world.time_s() + 0.05);
   }
