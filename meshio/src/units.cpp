@@ -4,34 +4,35 @@
 
 namespace meshio {
 
+namespace {
+struct UnitRow {
+  Unit unit;
+  const char* name;
+  double metres;
+};
+// The inch is 25.4 mm exactly (the international yard and pound agreement, 1959).
+constexpr UnitRow kUnits[] = {{Unit::um, "um", 1e-6},
+                              {Unit::mm, "mm", 1e-3},
+                              {Unit::cm, "cm", 1e-2},
+                              {Unit::m, "m", 1.0},
+                              {Unit::in, "in", 0.0254}};
+}  // namespace
+
 Unit parse_unit(const std::string& name) {
-  if (name == "mm") return Unit::mm;
-  if (name == "cm") return Unit::cm;
-  if (name == "m") return Unit::m;
-  throw MeshError("unit '" + name + "' is not understood", "use mm, cm or m");
+  for (const UnitRow& r : kUnits)
+    if (name == r.name) return r.unit;
+  throw MeshError("unit '" + name + "' is not understood", "use um, mm, cm, m or in");
 }
 
 double metres_per_unit(Unit unit) {
-  switch (unit) {
-    case Unit::mm:
-      return 1e-3;
-    case Unit::cm:
-      return 1e-2;
-    case Unit::m:
-      return 1.0;
-  }
+  for (const UnitRow& r : kUnits)
+    if (r.unit == unit) return r.metres;
   return 1.0;
 }
 
 std::string unit_name(Unit unit) {
-  switch (unit) {
-    case Unit::mm:
-      return "mm";
-    case Unit::cm:
-      return "cm";
-    case Unit::m:
-      return "m";
-  }
+  for (const UnitRow& r : kUnits)
+    if (r.unit == unit) return r.name;
   return "m";
 }
 

@@ -12,6 +12,27 @@
 
 namespace shapefit {
 
+namespace {
+
+// The fit's start and optimiser work at the scale of rocks, from a millimetre to a kilometre
+// across: NLopt's L-BFGS stops on an absolute gradient norm, and the objective's gradient
+// scales with the size, so a sand grain in micrometres (7 um across) stopped after a few steps,
+// at three times the volume error of the same shape in centimetres. A mesh outside that range is
+// fitted scaled by a power of two (exact in floating point), to 16 to 31 mm across, and its
+// spheres scaled back; inside it the exponent is 0 and nothing changes.
+int fit_scale_exponent(double L) {
+  if (!(L > 0) || (L >= std::ldexp(1.0, -10) && L <= std::ldexp(1.0, 10))) return 0;
+  return -static_cast<int>(std::floor(std::log2(L))) - 6;
+}
+
+meshio::Mesh scaled(const meshio::Mesh& m, int e) {
+  meshio::Mesh out = m;
+  if (e != 0) out.V = out.V.unaryExpr([e](double v) { return std::ldexp(v, e); });
+  return out;
+}
+
+}  // namespace
+
 FitReport fit_clump(const meshio::Mesh& scan_mesh, const FitOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.spheres < 1 || o.spheres > kMaxSpheres)
@@ -30,17 +51,24 @@ FitReport fit_clump(const meshio::Mesh& scan_mesh, const FitOptions& o) {
     t = now;
     return s;
   };
-  const double L = (body.V.colwise().maxCoeff() - body.V.colwise().minCoeff()).maxCoeff();
-  const MeshDistance distance(body, L * o.distance_voxel_fraction);
+  const int e =
+      fit_scale_exponent((body.V.colwise().maxCoeff() - body.V.colwise().minCoeff()).maxCoeff());
+  const meshio::Mesh fit_mesh = scaled(body, e);
+  const double L = (fit_mesh.V.colwise().maxCoeff() - fit_mesh.V.colwise().minCoeff()).maxCoeff();
+  const MeshDistance distance(fit_mesh, L * o.distance_voxel_fraction);
   const auto start = init_spheres(distance, o.spheres, o.init);
   std::vector<clumplib::Sphere> spheres = start;
   r.seconds_start = lap();
   if (o.optimise_spheres) {
-    const OptimiseResult opt = optimise_spheres(body, distance, start, o.optimise);
+    const OptimiseResult opt = optimise_spheres(fit_mesh, distance, start, o.optimise);
     spheres = opt.spheres;
-    r.objective_start_m2 = opt.objective_start_m2;
-    r.objective_end_m2 = opt.objective_end_m2;
+    r.objective_start_m2 = std::ldexp(opt.objective_start_m2, -2 * e);
+    r.objective_end_m2 = std::ldexp(opt.objective_end_m2, -2 * e);
     r.evaluations = opt.evaluations;
+  }
+  for (clumplib::Sphere& sp : spheres) {
+    sp.centre_m = sp.centre_m.unaryExpr([e](double v) { return std::ldexp(v, -e); });
+    sp.radius_m = std::ldexp(sp.radius_m, -e);
   }
   r.seconds_optimise = lap();
   r.clump.spheres = spheres;

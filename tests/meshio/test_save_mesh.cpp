@@ -20,7 +20,8 @@ TEST(SaveMesh, AMeshWrittenInAnyUnitReadsBackInThatUnitWithItsVolume) {
   const double V = 0.03 * 0.02 * 0.01;
   testshapes::TempDir dir;
   for (const char* ext : {".stl", ".off"})
-    for (meshio::Unit u : {meshio::Unit::mm, meshio::Unit::cm, meshio::Unit::m}) {
+    for (meshio::Unit u : {meshio::Unit::um, meshio::Unit::mm, meshio::Unit::cm, meshio::Unit::m,
+                           meshio::Unit::in}) {
       const std::string path = dir.file("box_" + meshio::unit_name(u) + ext);
       meshio::save_mesh(m, path, u);
       const meshio::Mesh back = meshio::load_mesh(path, u);

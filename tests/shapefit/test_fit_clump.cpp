@@ -97,6 +97,25 @@ TEST(FitClump, CentresLieInsideTheMeshAndRadiiArePositive) {
   }
 }
 
+// A fit is a shape's, whatever its size: the same rock as a sand grain of a few micrometres or a
+// boulder of a kilometre and more gets the same volume error and the same RMS distance relative
+// to its size. (NLopt's L-BFGS stops on an absolute gradient norm: the micrometre grain stopped
+// after a few steps, at three times the volume error.)
+TEST(FitClump, TheSameShapeFitsAlikeAtAMicrometreScaleAndAtAKilometreScale) {
+  const meshio::Mesh rock = meshio::make_rock({}, 5);
+  const auto base = shapefit::fit_clump(rock, opts(10)).clump.metrics;
+  for (double s : {3e-4, 7e4}) {
+    SCOPED_TRACE(s);
+    meshio::Mesh m = rock;
+    m.V *= s;
+    const auto f = shapefit::fit_clump(m, opts(10)).clump.metrics;
+    EXPECT_NEAR(f.volume_error_pct, base.volume_error_pct, 0.1);
+    EXPECT_NEAR(f.missing_volume_pct + f.excess_volume_pct,
+                base.missing_volume_pct + base.excess_volume_pct, 0.2);
+    EXPECT_NEAR(f.rms_surface_distance_m / (s * base.rms_surface_distance_m), 1.0, 0.01);
+  }
+}
+
 TEST(FitClump, MissingMinusExcessIsTheNetVolumeError) {
   const meshio::Mesh rock = meshio::make_rock({}, 12);
   const auto m = shapefit::fit_clump(rock, opts(15)).clump.metrics;

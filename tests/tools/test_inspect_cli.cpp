@@ -130,7 +130,7 @@ TEST(InspectCli, JsonHasEveryDocumentedKeyInSIUnits) {
 TEST(InspectCli, UnknownUnitIsAClearError) {
   const auto r = testshapes::run_rockclump("inspect --unit inch '" + kBad + "empty.stl'");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("error: --unit: unit 'inch' is not understood (use mm, cm or m)"),
+  EXPECT_NE(r.err.find("error: --unit: unit 'inch' is not understood (use um, mm, cm, m or in)"),
             std::string::npos)
       << r.err;
 }

@@ -36,7 +36,7 @@ Runner add_fit(CLI::App& app) {
   auto a = std::make_shared<FitArgs>();
   CLI::App* sub = app.add_subcommand("fit", "Fit an N-sphere clump to one scan");
   sub->add_option("file", a->file, "mesh file")->required();
-  sub->add_option("--unit", a->unit, "unit of the file: mm, cm or m (default mm)");
+  sub->add_option("--unit", a->unit, "unit of the file: um, mm, cm, m or in (default mm)");
   auto* n = sub->add_option("-n,--spheres", a->n, "number of spheres (1 to 1000)");
   auto* tol = sub->add_option("--tolerance", a->tolerance,
                               "add spheres until missing + excess volume < PCT");

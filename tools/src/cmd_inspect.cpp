@@ -118,7 +118,7 @@ Runner add_inspect(CLI::App& app) {
   auto a = std::make_shared<InspectArgs>();
   CLI::App* sub = app.add_subcommand("inspect", "Load, check and measure scan files");
   sub->add_option("files", a->files, "mesh files (.stl .ply .obj .off)")->required();
-  sub->add_option("--unit", a->unit, "unit of the files' coordinates: mm, cm or m (default mm)");
+  sub->add_option("--unit", a->unit, "unit of the files' coordinates: um, mm, cm, m or in (default mm)");
   sub->add_flag("--repair", a->repair, "repair meshes that fail a check, and say what changed");
   sub->add_option("--decimate", a->decimate, "decimate to at most this many faces first");
   sub->add_flag("--json", a->json, "one JSON object per file per line");

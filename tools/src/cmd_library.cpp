@@ -91,7 +91,7 @@ Runner add_library(CLI::App& app) {
   build->add_option("paths", a->paths, "scan files or folders")->required();
   build->add_option("-n,--spheres", a->spheres,
                     "spheres per clump, comma separated (default 10,35,75)");
-  build->add_option("--unit", a->unit, "unit of the scans: mm, cm or m (default mm)");
+  build->add_option("--unit", a->unit, "unit of the scans: um, mm, cm, m or in (default mm)");
   build->add_option("--density", a->density, "particle density, kg/m3 (default 2610)");
   build->add_option("-j,--jobs", a->jobs, "parallel fits (default: all cores)");
   build->add_option("-o,--out", a->out, "library file to write")->required();

@@ -164,7 +164,7 @@ Runner add_run(CLI::App& app) {
                   "measured bulk data to calibrate against (default: the study's, "
                   "scans/study/measured.json)");
   sub->add_option("-o,--out", a->out, "output folder (default rockclump-out)");
-  sub->add_option("--unit", a->unit, "unit of the scans: mm, cm or m (default mm)");
+  sub->add_option("--unit", a->unit, "unit of the scans: um, mm, cm, m or in (default mm)");
   sub->add_flag("--quick", a->quick, "reduced particle counts for a quick look (minutes)");
   CLI::Option* particles =
       sub->add_option("--particles", a->particles,
