@@ -176,6 +176,8 @@ def entries():
         edited(MEASURED, ["tests", "shear_box"], {"angle_deg": {"value": 30, "uncertainty": 1}}))
     add("measured", "zero_uncertainty", "an uncertainty of zero",
         edited(MEASURED, ["tests", "repose", "angle_deg", "uncertainty"], 0))
+    add("measured", "huge_uncertainty", "an uncertainty of 1e308 (its square overflowed)",
+        edited(MEASURED, ["tests", "fill", "porosity", "uncertainty"], 1e308))
     add("measured", "negative_uncertainty", "a negative uncertainty",
         edited(MEASURED, ["tests", "repose", "angle_deg", "uncertainty"], -1))
     add("measured", "angle_out_of_range", "an angle of repose of 120 degrees",

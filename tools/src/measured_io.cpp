@@ -41,6 +41,12 @@ dem::Response response(const nlohmann::json& j, const std::string& experiment,
   if (r.value == 0) throw dem::DemError(where + "/value: must not be 0", "");
   const std::string bad = dem::implausible(r.key(), r.value);
   if (!bad.empty()) throw dem::DemError(where + "/value: " + bad, "docs/calibration.md");
+  // An uncertainty of more than a thousand times the value says nothing of it (a scattering
+  // response's seed spread is a few times its value), and one of 1e308 overflowed when squared
+  // (the likelihood's sigma^2, docs/calibration.md).
+  if (r.uncertainty > 1000 * std::abs(r.value))
+    throw dem::DemError(where + "/uncertainty: more than a thousand times the value",
+                        "one standard uncertainty, in the unit of the value");
   return r;
 }
 
