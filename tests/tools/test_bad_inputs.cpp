@@ -94,3 +94,31 @@ TEST(BadInputs,
       << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
 }
+
+// A command line that does not parse gets the same one line as any bad input, naming the
+// (sub)command whose options to look up: a number that is not one, a count out of range, an
+// unknown command. (The parser's own report was two lines, without "error:".)
+TEST(BadInputs, ACommandLineThatDoesNotParseGetsOneErrorLineNamingTheCommand) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"fit rock.stl -n ten",
+       "error: rockclump fit: Could not convert: --spheres = ten (rockclump fit --help lists the "
+       "options)\n"},
+      {"simulate s.json -o out --threads -1",
+       "error: rockclump simulate: --threads: Value -1 not in range 0 to 4096 (rockclump "
+       "simulate --help lists the options)\n"},
+      {"library build rock.stl -o lib.json -j -2",
+       "error: rockclump library build: --jobs: Value -2 not in range 0 to 4096 (rockclump "
+       "library build --help lists the options)\n"},
+      {"frobnicate",
+       "error: rockclump: unknown command 'frobnicate' (rockclump --help lists the "
+       "commands)\n"},
+  };
+  for (const auto& [args, line] : cases) {
+    SCOPED_TRACE(args);
+    const auto r = testshapes::run_rockclump(args);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, line);
+    EXPECT_EQ(r.out, "");
+  }
+  EXPECT_EQ(testshapes::run_rockclump("fit --help").exit_code, 0);
+}

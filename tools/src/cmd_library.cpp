@@ -93,7 +93,8 @@ Runner add_library(CLI::App& app) {
                     "spheres per clump, comma separated (default 10,35,75)");
   build->add_option("--unit", a->unit, "unit of the scans: um, mm, cm, m or in (default mm)");
   build->add_option("--density", a->density, "particle density, kg/m3 (default 2610)");
-  build->add_option("-j,--jobs", a->jobs, "parallel fits (default: all cores)");
+  build->add_option("-j,--jobs", a->jobs, "parallel fits (default: all cores)")
+      ->check(CLI::Range(0, 4096));
   build->add_option("-o,--out", a->out, "library file to write")->required();
   CLI::App* show =
       lib->add_subcommand("show", "Print a library's Table 1 and volume error against N");

@@ -174,7 +174,8 @@ Runner add_run(CLI::App& app) {
       "--experiment-particles", a->experiment_particles,
       "clumps per lab test with the calibrated properties (default 120, --quick 30; "
       "0: full size)");
-  sub->add_option("-j,--jobs", a->jobs, "parallel jobs (default: all cores)");
+  sub->add_option("-j,--jobs", a->jobs, "parallel jobs (default: all cores)")
+      ->check(CLI::Range(0, 4096));
   return [a, particles, experiment_particles]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
     if (a->particles < 0 || a->experiment_particles < 0)

@@ -62,7 +62,8 @@ Runner add_simulate(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "Run a DEM scenario (docs/scenario.md)");
   sub->add_option("scenario", a->scenario, "scenario JSON")->required();
   sub->add_option("-o,--out", a->out, "output folder")->required();
-  sub->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  sub->add_option("--threads", a->threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(0, 4096));
   sub->add_option("--resume", a->resume, "continue from this checkpoint (OUTDIR/checkpoint.bin)");
   return [a]() {
     std::unique_ptr<tbb::global_control> limit;

@@ -34,7 +34,8 @@ Runner add_study(CLI::App& app) {
   c->add_option("--props", a->props, "properties file (mass model and N are varied)")->required();
   c->add_option("--particles", a->particles, "about this many clumps (default: full size)");
   c->add_option("--seeds", a->seeds, "insertion seeds per run (default 1)");
-  c->add_option("-j,--jobs", a->jobs, "runs at once (default: all cores)");
+  c->add_option("-j,--jobs", a->jobs, "runs at once (default: all cores)")
+      ->check(CLI::Range(0, 4096));
   c->add_option("-o,--out", a->out, "folder for clump_accuracy.csv and .json");
   return [a]() -> int {
     if (a->which != "clump-accuracy")

@@ -101,7 +101,8 @@ Runner add_sweep(CLI::App& app) {
   c->add_option("--vary", a->vary, "KEY=FROM:TO:COUNT or KEY=A,B,C (repeatable)")->required();
   c->add_option("--particles", a->particles, "about this many clumps (default: full size)");
   c->add_option("--seeds", a->seeds, "insertion seeds per grid point (default 1)");
-  c->add_option("-j,--jobs", a->jobs, "grid points at once (default: all cores)");
+  c->add_option("-j,--jobs", a->jobs, "grid points at once (default: all cores)")
+      ->check(CLI::Range(0, 4096));
   c->add_option("-o,--out", a->out, "folder for sweep.csv, sweep.json, sweep.png")->required();
   return [a]() -> int {
     if (!known_experiment_or_report(a->experiment)) return kExitBadInput;

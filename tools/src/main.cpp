@@ -39,8 +39,13 @@ int main(int argc, char** argv) {
     // one line, as every other bad input does (CLI11's own exit printed two, without "error:").
     if (e.get_exit_code() == 0) return app.exit(e);
     std::string command = "rockclump";
-    for (const CLI::App* sub : app.get_subcommands({}))
-      if (sub->parsed()) command += " " + sub->get_name();
+    for (const CLI::App* at = &app; at;) {  // down the parsed subcommands: "library build"
+      const CLI::App* next = nullptr;
+      for (const CLI::App* sub : at->get_subcommands({}))
+        if (sub->parsed()) next = sub;
+      if (next) command += " " + next->get_name();
+      at = next;
+    }
     std::string what = e.what();
     if (command == "rockclump" && argc > 1 && argv[1][0] != '-')
       what = std::string("unknown command '") + argv[1] + "'";
