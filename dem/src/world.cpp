@@ -1410,6 +1410,27 @@ World::State World::save_state() const {
 void World::load_state(const State& s) {
   if (s.bodies.size() != bodies_.size())
     throw DemError("checkpoint holds another number of bodies", "");
+  // The scenario's fingerprint is checked before this, but a checkpoint damaged in a way its
+  // framing does not show (a flipped bit in a count) must not index past an array: its bodies'
+  // spheres and its contacts' histories are checked against this world's before anything is
+  // taken from it.
+  const int H = law_.history_size();
+  const size_t spheres = pos_.size();
+  auto corrupt = [](const std::string& what) {
+    return DemError("checkpoint is corrupt (" + what + ")", "use an earlier checkpoint");
+  };
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    const Body& now = bodies_[body_at_[i]];  // (saved with its spheres counted in index order)
+    if (s.bodies[i].first_sphere != sphere_id_[now.first_sphere] ||
+        s.bodies[i].sphere_count != now.sphere_count)
+      throw corrupt("body " + std::to_string(i) + "'s spheres");
+  }
+  for (const auto& [ij, h] : s.pair_history)
+    if (ij[0] < 0 || ij[1] < 0 || static_cast<size_t>(ij[0]) >= spheres ||
+        static_cast<size_t>(ij[1]) >= spheres || h.size() != static_cast<size_t>(H))
+      throw corrupt("a contact's history");
+  for (const auto& [k, h] : s.wall_history)
+    if (h.size() != static_cast<size_t>(H)) throw corrupt("a wall contact's history");
   if (!started_) start();
   // The saved bodies carry the forces of their step; recomputing them would advance the shear
   // history a second time, so only the neighbour list is rebuilt and the histories put back.
@@ -1437,7 +1458,6 @@ void World::load_state(const State& s) {
   }
   std::unordered_map<uint64_t, const std::vector<double>*> hist;
   for (const auto& [ij, h] : s.pair_history) hist[pair_key(ij[0], ij[1])] = &h;
-  const int H = law_.history_size();
   for (size_t n = 0; n < pairs_.size(); ++n) {
     auto it = hist.find(pair_key(sphere_id_[pairs_[n].i], sphere_id_[pairs_[n].j]));
     if (it == hist.end()) continue;

@@ -6,6 +6,7 @@
 
 #include <cstring>
 
+#include "dem/dem_error.h"
 #include "dem_support.h"
 
 namespace {
@@ -96,6 +97,35 @@ TEST(PairPass, AWorldResumedFromItsStateContinuesBitForBit) {
   resumed.load_state(saved);
   resumed.run_until(0.15);
   expect_identical(whole, resumed);
+}
+
+// A state whose framing is whole but whose content does not fit the world (a checkpoint with a
+// flipped bit in a count) is refused before anything is taken from it: a contact history longer
+// than the law's was copied past its pair's place, a body's first sphere indexed anywhere.
+TEST(PairPass, AStateThatDoesNotFitTheWorldIsRefusedBeforeItIsLoaded) {
+  dem::WorldSettings s = testdem::settings(2e-5);
+  s.spatial_min_spheres = 0;
+  dem::World w(dem::ContactLaw::from_params(law()), s);
+  build(w, true);
+  w.run_until(0.05);
+  const dem::World::State saved = w.save_state();
+  ASSERT_FALSE(saved.pair_history.empty());
+  std::vector<dem::World::State> bad(4, saved);
+  bad[0].pair_history[0].second.push_back(0.0);
+  bad[1].pair_history[0].first[1] = static_cast<int>(w.sphere_count());
+  bad[2].bodies[1].first_sphere += 1;
+  bad[3].wall_history.push_back({7, {}});
+  for (size_t k = 0; k < bad.size(); ++k) {
+    SCOPED_TRACE(k);
+    dem::World fresh(dem::ContactLaw::from_params(law()), s);
+    build(fresh, true);
+    try {
+      fresh.load_state(bad[k]);
+      ADD_FAILURE() << "loaded";
+    } catch (const dem::DemError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("checkpoint is corrupt (", 0), 0u) << e.what();
+    }
+  }
 }
 
 TEST(PairPass, KeepingTheBodiesInSpaceOrderChangesNoResultBitForBit) {
