@@ -225,4 +225,13 @@ TEST(SimulateCli, ClumpsFromALibraryAreInsertedByCountInTheRegionAndSettle) {
   EXPECT_EQ(e.exit_code, 2);
   EXPECT_NE(e.err.find("/insert/0: the library has no clumps of 7 spheres"), std::string::npos)
       << e.err;
+  // A library named without a folder is the one beside the scenario, as a mesh wall's file is,
+  // wherever the command runs from (the test runs elsewhere).
+  j["insert"][0]["spheres_per_clump"] = 5;
+  j["insert"][0]["library"] = "lib.json";
+  const std::string rel = d.write("relative.json", j.dump());
+  const auto b = testshapes::run_rockclump("simulate '" + rel + "' -o '" + d.file("o3") + "'");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(testshapes::slurp(d.file("o3/bodies.csv")),
+            testshapes::slurp(d.file("out/bodies.csv")));
 }

@@ -18,6 +18,23 @@
 namespace rockclump_cli {
 namespace {
 
+// A path written in the scenario, taken from the scenario's folder (as a user keeps a hopper's
+// mesh or a library beside it) unless it is absolute.
+std::string beside(const std::string& file, const std::string& scenario) {
+  if (file.empty() || file[0] == '/') return file;
+  const auto slash = scenario.find_last_of('/');
+  return slash == std::string::npos ? file : scenario.substr(0, slash + 1) + file;
+}
+
+// The libraries of `insert`, from the scenario's folder as mesh walls' files are (they were taken
+// from the working folder).
+void place_insert_libraries(nlohmann::json& j, const std::string& scenario) {
+  if (!j.contains("insert") || !j["insert"].is_array()) return;
+  for (nlohmann::json& in : j["insert"])
+    if (in.is_object() && in.contains("library") && in["library"].is_string())
+      in["library"] = beside(in["library"].get<std::string>(), scenario);
+}
+
 // Mesh walls given by file are loaded here (tools may use meshio; dem takes plain triangles).
 void load_mesh_walls(nlohmann::json& j, const std::string& scenario) {
   if (!j.contains("walls") || !j["walls"].is_array()) return;
@@ -26,12 +43,10 @@ void load_mesh_walls(nlohmann::json& j, const std::string& scenario) {
     if (!w.is_object() || !w.contains("file")) continue;
     const std::string where = scenario + ": /walls/" + std::to_string(i);
     if (!w["file"].is_string()) throw dem::DemError(where + "/file: must be a path", "");
-    std::string file = w["file"].get<std::string>();
-    if (!file.empty() && file[0] != '/') {
-      const auto slash = scenario.find_last_of('/');
-      if (slash != std::string::npos) file = scenario.substr(0, slash + 1) + file;
-    }
+    const std::string file = beside(w["file"].get<std::string>(), scenario);
     meshio::Unit unit = meshio::Unit::mm;
+    if (w.contains("unit") && !w["unit"].is_string())
+      throw dem::DemError(where + "/unit: must be a name", "um, mm, cm, m or in");
     try {
       if (w.contains("unit")) unit = meshio::parse_unit(w["unit"].get<std::string>());
       const meshio::Mesh m = meshio::load_mesh(file, unit);
@@ -73,6 +88,7 @@ Runner add_simulate(CLI::App& app) {
     try {
       nlohmann::json j = read_json_file(a->scenario);
       load_mesh_walls(j, a->scenario);
+      place_insert_libraries(j, a->scenario);
       const dem::Params p = json_to_params(j, a->scenario);
       dem::Scenario sc = dem::build_scenario(p);
       dem::RunOptions o;
