@@ -129,6 +129,20 @@ TEST(ExperimentCli, APourIntoABoxTooSmallForItsRocksSaysHowFarItGotAndHowLargeTh
       << tiny;
 }
 
+// The plot is drawn into any folder the user names: gnuplot runs in it and its script names
+// the files alone ("O'Brien's scans" closed the script's quoted path, and there was no plot).
+TEST(SweepCli, AFolderWithAQuoteInItsNameStillGetsItsPlot) {
+  testshapes::TempDir d;
+  const std::string lib = library(d), props = d.write("props.json", kProps);
+  const std::string out = d.file("O'Brien's scans");
+  const auto r =
+      testshapes::run_rockclump_limited({"sweep", "wall-friction", "--library", lib, "--props",
+                                         props, "--vary", "wall.friction=0.3,0.6", "-o", out},
+                                        {});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(out + "/sweep.png"), 1000u);
+}
+
 TEST(SweepCli, AGridOfWallFrictionsGivesATableAndAPlot) {
   testshapes::TempDir d;
   const std::string lib = library(d), props = d.write("props.json", kProps);

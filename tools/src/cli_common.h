@@ -34,6 +34,14 @@ inline void print_located_error(const std::string& what, const std::string& hint
   std::cerr << "\n";
 }
 
+// A word for /bin/sh whatever it holds: single quotes, each ' inside closed, escaped and reopened
+// (a folder named "O'Brien's scans" broke every plot and picture of the report).
+inline std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 // Whether a file can be created in `folder`: a scratch file made and removed there. Returns 0 or
 // the errno of the failure.
 inline int folder_write_errno(const std::filesystem::path& folder) {

@@ -203,9 +203,8 @@ Runner add_sweep(CLI::App& app) {
     // the other keys.
     if (!axes[0].values[0].is_string()) {
       std::ostringstream gp;
-      gp << "set terminal pngcairo size 720,420 font 'sans,11'\nset output '"
-         << (out / "sweep.png").string()
-         << "'\nset termoption noenhanced\nset grid\nset key top left\n"
+      gp << "set terminal pngcairo size 720,420 font 'sans,11'\nset output 'sweep.png'"
+         << "\nset termoption noenhanced\nset grid\nset key top left\n"
          << "set xlabel '" << axes[0].key << "'\nset ylabel '" << names[0] << "'\n"
          << "set title '" << a->experiment << ": " << names[0] << " against " << axes[0].key
          << " (cf. Coetzee and Nel 2014, Fig. 6)'";
@@ -228,7 +227,9 @@ Runner add_sweep(CLI::App& app) {
       gp << "\n" << blocks.str() << "plot " << plot.str();
       gp << "\n";
       clumplib::atomic_write((out / "sweep.gp").string(), gp.str());
-      const std::string cmd = "gnuplot '" + (out / "sweep.gp").string() + "' 2>/dev/null";
+      // In the output folder, its files named alone: no path of the user's in a gnuplot string.
+      const std::string cmd =
+          "cd " + shell_quoted(out.string()) + " && gnuplot sweep.gp 2>/dev/null";
       if (std::system(cmd.c_str()) != 0)
         std::cerr << "note: gnuplot could not draw sweep.png (the table is in sweep.csv)\n";
     }

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "cli_common.h"
 #include "clumplib/atomic_write.h"
 #include "library_builder.h"
 
@@ -23,9 +24,11 @@ std::string render_povray(const fs::path& dir, const std::string& stem, const st
   clumplib::atomic_write((dir / (stem + ".pov")).string(), scene);
   fs::remove(dir / (stem + ".png"), ec);
   // POV-Ray's I/O restrictions allow the current folder, hence the cd.
-  const std::string cmd = "cd '" + dir.string() + "' && povray '+I" + stem + ".pov' '+O" + stem +
-                          ".tmp.png' +FN +W" + std::to_string(size.width_px) + " +H" +
-                          std::to_string(size.height_px) + " +A0.3 -D -V >'" + stem + ".log' 2>&1";
+  const std::string cmd = "cd " + shell_quoted(dir.string()) + " && povray " +
+                          shell_quoted("+I" + stem + ".pov") + " " +
+                          shell_quoted("+O" + stem + ".tmp.png") + " +FN +W" +
+                          std::to_string(size.width_px) + " +H" + std::to_string(size.height_px) +
+                          " +A0.3 -D -V >" + shell_quoted(stem + ".log") + " 2>&1";
   if (std::system(cmd.c_str()) != 0 || !fs::exists(dir / (stem + ".tmp.png")))
     return "POV-Ray could not render " + (dir / (stem + ".pov")).string() +
            " (is the povray package installed? see " + (dir / (stem + ".log")).string() + ")";

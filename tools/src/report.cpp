@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "cli_common.h"
 #include "clumplib/atomic_write.h"
 #include "dem/measured.h"
 
@@ -96,13 +97,15 @@ std::string img_tag(const fs::path& png, const std::string& alt) {
 std::string gnuplot_png(const fs::path& out, const std::string& stem, const std::string& body,
                         const std::string& alt, int w = 760, int h = 440) {
   std::ostringstream gp;
-  gp << "set terminal pngcairo size " << w << "," << h << " font 'sans,10'\nset output '"
-     << (out / (stem + ".png")).string() << "'\nset datafile separator ','\n"
+  // Run in `out` with its files named alone, so that no path of the user's (which may hold a
+  // quote) is inside a gnuplot string; the script also runs from a copy of the folder.
+  gp << "set terminal pngcairo size " << w << "," << h << " font 'sans,10'\nset output '" << stem
+     << ".png'\nset datafile separator ','\n"
      << body;
   clumplib::atomic_write((out / (stem + ".gp")).string(), gp.str());
   fs::remove(out / (stem + ".png"));
-  const std::string cmd = "gnuplot '" + (out / (stem + ".gp")).string() + "' 2>>'" +
-                          (out / "gnuplot.log").string() + "'";
+  const std::string cmd = "cd " + shell_quoted(out.string()) + " && gnuplot " +
+                          shell_quoted(stem + ".gp") + " 2>>gnuplot.log";
   if (std::system(cmd.c_str()) != 0 || !fs::exists(out / (stem + ".png")))
     return "<p class='notyet'>" + esc(alt) +
            ": gnuplot could not draw the plot (gnuplot.log)</p>\n";
@@ -219,8 +222,7 @@ std::string sweeps_plot(const fs::path& out, const nlohmann::json& cal,
     gp << "set xlabel '" << param << "' noenhanced\nset ylabel '" << key
        << "' noenhanced\nset xtics rotate by -30\n";
     if (param == "kn_N_m") gp << "set logscale x\n";
-    gp << "plot '" << (out / "sweeps.csv").string() << "' skip 1 using (strcol(1) eq '" << param
-       << "' && strcol(2) eq '" << key
+    gp << "plot 'sweeps.csv' skip 1 using (strcol(1) eq '" << param << "' && strcol(2) eq '" << key
        << "' ? $4 : NaN):5:($3+1) with linespoints lw 2 pt 7 lc variable";
     if (const dem::Response* r = measured.find(key))
       gp << ", " << r->value << " with lines dt 2 lw 2 lc rgb 'black'";
@@ -290,16 +292,16 @@ std::string experiments_section(const fs::path& out, const nlohmann::json& ex,
     gp << "set xlabel 'lid displacement from the start of cycle 1 (mm, full size)'\nset ylabel "
           "'lid load (kN, full size)'\n"
        << "set grid\nset key top left\nset title 'Confined compression, three load cycles'\n"
-       << "plot '" << (out / "compression_curve.csv").string()
-       << "' skip 1 using 4:3 with linespoints lw 2 pt 7 ps 0.6 title 'simulated'";
+       << "plot 'compression_curve.csv' skip 1 using 4:3 with linespoints lw 2 pt 7 ps 0.6 title "
+          "'simulated'";
     const dem::Response* m = measured.find("compression.bulk_stiffness_full_size_N_m");
     if (m && std::isfinite(d0) && d1 > d0) {
       // kN per mm is N/m / 1e6.
       write_csv(out / "compression_measured_slope.csv", {"displacement_mm", "load_kN"},
                 {{fmt("%.6g", d0), fmt("%.6g", f0)},
                  {fmt("%.6g", d1), fmt("%.6g", f0 + m->value / 1e6 * (d1 - d0))}});
-      gp << ", '" << (out / "compression_measured_slope.csv").string()
-         << "' skip 1 using 1:2 with lines dt 2 lw 2 lc rgb 'black' title 'measured mean loading "
+      gp << ", 'compression_measured_slope.csv' skip 1 using 1:2 with lines dt 2 lw 2 lc rgb "
+            "'black' title 'measured mean loading "
             "slope'";
     }
     for (const auto& mc : measured.curves)
@@ -314,8 +316,7 @@ std::string experiments_section(const fs::path& out, const nlohmann::json& ex,
         for (const auto& row : mc.curve.rows)
           mr.push_back({fmt("%.6g", row[li] / 1e3), fmt("%.6g", row[di] * 1e3)});
         write_csv(out / "compression_measured.csv", {"load_kN", "displacement_mm"}, mr);
-        gp << ", '" << (out / "compression_measured.csv").string()
-           << "' skip 1 using 2:1 with points pt 6 title 'measured'";
+        gp << ", 'compression_measured.csv' skip 1 using 2:1 with points pt 6 title 'measured'";
       }
     gp << "\n";
     h << "<h3>Compression</h3>\n"
@@ -340,8 +341,8 @@ std::string experiments_section(const fs::path& out, const nlohmann::json& ex,
     gp << "set xlabel 'time after opening (s)'\nset ylabel 'mass in the hopper (kg, reduced "
           "sample)'\nset grid\nset key top right\nset title 'Hopper discharge'\nplot ";
     for (size_t i = 0; i < openings.size(); ++i)
-      gp << (i ? ", " : "") << "'" << (out / "hopper_mass_time.csv").string()
-         << "' skip 1 using (abs($1-" << openings[i] << ")<1e-6 ? $2 : NaN):3 with lines lw 2 "
+      gp << (i ? ", " : "") << "'hopper_mass_time.csv' skip 1 using (abs($1-" << openings[i]
+         << ")<1e-6 ? $2 : NaN):3 with lines lw 2 "
          << "title 'opening " << fmt("%.2f", openings[i]) << " m'";
     gp << "\n";
     h << "<h3>Hopper discharge (the study's validation)</h3>\n"
@@ -524,9 +525,8 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
   std::string png_b64;
   {
     std::ostringstream gp;
-    gp << "set terminal pngcairo size 720,420 font 'sans,11'\nset output '"
-       << (out / "volume_error.png").string()
-       << "'\nset datafile separator ','\nset key outside right\nset xlabel 'spheres per clump'\n"
+    gp << "set terminal pngcairo size 720,420 font 'sans,11'\nset output 'volume_error.png'"
+       << "\nset datafile separator ','\nset key outside right\nset xlabel 'spheres per clump'\n"
        << "set ylabel 'median missing + excess volume (%)'\nset grid\nset logscale x\nset xrange "
           "[8:95]\nset xtics (10, 35, 75)\n"
        << "set title 'Clump volume error against spheres per clump (cf. Coetzee and Nel 2014, Fig. "
@@ -534,15 +534,14 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
     bool first = true;
     for (const auto& c : classes) {
       if (!ve.contains(c)) continue;
-      gp << (first ? "" : ", ") << "'" << (out / "volume_error.csv").string()
-         << "' skip 1 using (strcol(1) eq '" << c
+      gp << (first ? "" : ", ") << "'volume_error.csv' skip 1 using (strcol(1) eq '" << c
          << "' ? $2 : NaN):4 with linespoints lw 2 pt 7 title '" << c << "'";
       first = false;
     }
     gp << "\n";
     clumplib::atomic_write((out / "volume_error.gp").string(), gp.str());
-    const std::string cmd = "gnuplot '" + (out / "volume_error.gp").string() + "' 2>'" +
-                            (out / "gnuplot.log").string() + "'";
+    const std::string cmd =
+        "cd " + shell_quoted(out.string()) + " && gnuplot volume_error.gp 2>gnuplot.log";
     if (std::system(cmd.c_str()) == 0 && fs::exists(out / "volume_error.png"))
       png_b64 = base64(slurp(out / "volume_error.png"));
   }
