@@ -27,7 +27,7 @@ int fit_scale_exponent(double L) {
 
 meshio::Mesh scaled(const meshio::Mesh& m, int e) {
   meshio::Mesh out = m;
-  if (e != 0) out.V = out.V.unaryExpr([e](double v) { return std::ldexp(v, e); });
+  out.V = out.V.unaryExpr([e](double v) { return std::ldexp(v, e); });
   return out;
 }
 
@@ -51,10 +51,12 @@ FitReport fit_clump(const meshio::Mesh& scan_mesh, const FitOptions& o) {
     t = now;
     return s;
   };
-  const int e =
-      fit_scale_exponent((body.V.colwise().maxCoeff() - body.V.colwise().minCoeff()).maxCoeff());
-  const meshio::Mesh fit_mesh = scaled(body, e);
-  const double L = (fit_mesh.V.colwise().maxCoeff() - fit_mesh.V.colwise().minCoeff()).maxCoeff();
+  const double size_m = (body.V.colwise().maxCoeff() - body.V.colwise().minCoeff()).maxCoeff();
+  const int e = fit_scale_exponent(size_m);
+  // (Scaled by 2^e the size is exactly ldexp(size, e); at e = 0 the body itself, not a copy.)
+  const meshio::Mesh rescaled = e != 0 ? scaled(body, e) : meshio::Mesh{};
+  const meshio::Mesh& fit_mesh = e != 0 ? rescaled : body;
+  const double L = std::ldexp(size_m, e);
   const MeshDistance distance(fit_mesh, L * o.distance_voxel_fraction);
   const auto start = init_spheres(distance, o.spheres, o.init);
   std::vector<clumplib::Sphere> spheres = start;
@@ -66,10 +68,11 @@ FitReport fit_clump(const meshio::Mesh& scan_mesh, const FitOptions& o) {
     r.objective_end_m2 = std::ldexp(opt.objective_end_m2, -2 * e);
     r.evaluations = opt.evaluations;
   }
-  for (clumplib::Sphere& sp : spheres) {
-    sp.centre_m = sp.centre_m.unaryExpr([e](double v) { return std::ldexp(v, -e); });
-    sp.radius_m = std::ldexp(sp.radius_m, -e);
-  }
+  if (e != 0)
+    for (clumplib::Sphere& sp : spheres) {
+      sp.centre_m = sp.centre_m.unaryExpr([e](double v) { return std::ldexp(v, -e); });
+      sp.radius_m = std::ldexp(sp.radius_m, -e);
+    }
   r.seconds_optimise = lap();
   r.clump.spheres = spheres;
   r.clump.rotation = frame.rotation;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -42,16 +43,20 @@ inline std::string shell_quoted(const std::string& s) {
   return q + "'";
 }
 
-// Whether a file can be created in `folder`: a scratch file made and removed there. Returns 0 or
-// the errno of the failure.
-inline int folder_write_errno(const std::filesystem::path& folder) {
+// Whether a file can be created in `folder` (a scratch file made and removed there); when not,
+// prints `error: SUBJECT: WHAT: REASON (HINT)` and returns false.
+inline bool folder_takes_files(const std::filesystem::path& folder, const std::string& subject,
+                               const std::string& what, const std::string& hint) {
   const std::string probe =
       (folder / (".rockclump-write-check." + std::to_string(::getpid()))).string();
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-  if (fd < 0) return errno;
+  if (fd < 0) {
+    print_error(subject, what + ": " + std::strerror(errno), hint);
+    return false;
+  }
   ::close(fd);
   ::unlink(probe.c_str());
-  return 0;
+  return true;
 }
 
 // Checked before the work that fills them, so that hours of runs do not end in "cannot be
@@ -64,12 +69,7 @@ inline bool output_folder_ready(const std::string& dir) {
     print_error(dir, "cannot create the output folder: " + ec.message(), "check permissions");
     return false;
   }
-  if (const int err = folder_write_errno(dir)) {
-    print_error(dir, std::string("cannot write in the output folder: ") + std::strerror(err),
-                "check permissions");
-    return false;
-  }
-  return true;
+  return folder_takes_files(dir, dir, "cannot write in the output folder", "check permissions");
 }
 inline bool output_file_ready(const std::string& file) {
   std::filesystem::path folder = std::filesystem::path(file).parent_path();
@@ -80,12 +80,26 @@ inline bool output_file_ready(const std::string& file) {
                 "create it first");
     return false;
   }
-  if (const int err = folder_write_errno(folder)) {
-    print_error(file, std::string("cannot be written: ") + std::strerror(err),
-                "check the folder's permissions");
-    return false;
-  }
-  return true;
+  return folder_takes_files(folder, file, "cannot be written", "check the folder's permissions");
+}
+
+// Runs gnuplot on `script` inside `folder` (whose files the script names alone, so that no path
+// of the user's, which may hold a quote, is inside a gnuplot string); `stderr_to` is the shell's
+// redirection of its messages (e.g. "2>>gnuplot.log"). True when gnuplot succeeded.
+inline bool run_gnuplot(const std::filesystem::path& folder, const std::string& script,
+                        const std::string& stderr_to) {
+  const std::string cmd = "cd " + shell_quoted(folder.string()) + " && gnuplot " +
+                          shell_quoted(script) + " " + stderr_to;
+  return std::system(cmd.c_str()) == 0;
+}
+
+// A particle density a library file can hold (clumplib's range); prints the error line when not.
+inline bool particle_density_ok(double rho_kg_m3) {
+  if (rho_kg_m3 >= clumplib::kMinParticleDensity_kg_m3 &&
+      rho_kg_m3 <= clumplib::kMaxParticleDensity_kg_m3)
+    return true;
+  print_error("--density", "must be 100 to 30000 kg/m3", "check the unit; rock is about 2600");
+  return false;
 }
 
 // Reads a library file; prints its one error line and returns false when it cannot be used.

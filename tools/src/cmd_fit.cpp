@@ -7,7 +7,6 @@
 #include <memory>
 
 #include "cli_common.h"
-#include "clumplib/Library.h"
 #include "clumplib/atomic_write.h"
 #include "commands.h"
 #include "json_params.h"
@@ -61,9 +60,7 @@ Runner add_fit(CLI::App& app) {
                  "e.g. -n 10");
     if (tol->count() && !(a->tolerance > 0 && a->tolerance < 100))
       return bad("--tolerance", "must be a percentage between 0 and 100", "e.g. --tolerance 5");
-    if (!(a->density >= clumplib::kMinParticleDensity_kg_m3 &&
-          a->density <= clumplib::kMaxParticleDensity_kg_m3))
-      return bad("--density", "must be 100 to 30000 kg/m3", "check the unit; rock is about 2600");
+    if (!particle_density_ok(a->density)) return kExitBadInput;
     meshio::Unit unit;
     shapefit::FitOptions o;
     try {

@@ -178,11 +178,7 @@ Runner add_library(CLI::App& app) {
     if (Ns.empty())
       return print_error("-n", "no sphere counts given", "e.g. -n 10,35,75"), kExitBadInput;
     // (A library written at 50 kg/m3 was refused by its own reader.)
-    if (!(a->density >= clumplib::kMinParticleDensity_kg_m3 &&
-          a->density <= clumplib::kMaxParticleDensity_kg_m3))
-      return print_error("--density", "must be 100 to 30000 kg/m3",
-                         "check the unit; rock is about 2600"),
-             kExitBadInput;
+    if (!particle_density_ok(a->density)) return kExitBadInput;
     meshio::Unit unit;
     try {
       unit = meshio::parse_unit(a->unit);

@@ -227,10 +227,7 @@ Runner add_sweep(CLI::App& app) {
       gp << "\n" << blocks.str() << "plot " << plot.str();
       gp << "\n";
       clumplib::atomic_write((out / "sweep.gp").string(), gp.str());
-      // In the output folder, its files named alone: no path of the user's in a gnuplot string.
-      const std::string cmd =
-          "cd " + shell_quoted(out.string()) + " && gnuplot sweep.gp 2>/dev/null";
-      if (std::system(cmd.c_str()) != 0)
+      if (!run_gnuplot(out, "sweep.gp", "2>/dev/null"))
         std::cerr << "note: gnuplot could not draw sweep.png (the table is in sweep.csv)\n";
     }
     std::printf("%zu grid points (%d failed) -> %s\n", points.size(), failed, a->out.c_str());

@@ -104,9 +104,7 @@ std::string gnuplot_png(const fs::path& out, const std::string& stem, const std:
      << body;
   clumplib::atomic_write((out / (stem + ".gp")).string(), gp.str());
   fs::remove(out / (stem + ".png"));
-  const std::string cmd = "cd " + shell_quoted(out.string()) + " && gnuplot " +
-                          shell_quoted(stem + ".gp") + " 2>>gnuplot.log";
-  if (std::system(cmd.c_str()) != 0 || !fs::exists(out / (stem + ".png")))
+  if (!run_gnuplot(out, stem + ".gp", "2>>gnuplot.log") || !fs::exists(out / (stem + ".png")))
     return "<p class='notyet'>" + esc(alt) +
            ": gnuplot could not draw the plot (gnuplot.log)</p>\n";
   return img_tag(out / (stem + ".png"), alt);
@@ -540,9 +538,8 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
     }
     gp << "\n";
     clumplib::atomic_write((out / "volume_error.gp").string(), gp.str());
-    const std::string cmd =
-        "cd " + shell_quoted(out.string()) + " && gnuplot volume_error.gp 2>gnuplot.log";
-    if (std::system(cmd.c_str()) == 0 && fs::exists(out / "volume_error.png"))
+    if (run_gnuplot(out, "volume_error.gp", "2>gnuplot.log") &&
+        fs::exists(out / "volume_error.png"))
       png_b64 = base64(slurp(out / "volume_error.png"));
   }
 
