@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <utility>
 
@@ -834,10 +835,10 @@ void World::pair_contact(size_t n, PairForce& out) {
     m << "overlap of " << 100 * in.overlap_m / std::min(Ac.r, Bc.r)
       << " % of a sphere's radius between body " << body_id_[sphere_body_[p.i]] << " and body "
       << body_id_[sphere_body_[p.j]] << " at t = " << time_ << " s";
-    throw DemError(
-        m.str(),
-        "the time step is too large for the stiffness, the bodies were created overlapping, "
-        "or a wall moves too fast");
+    throw overlap_error(p.i, m.str(),
+                        "the time step is too large for the stiffness, the "
+                        "bodies were created overlapping, or a wall moves too "
+                        "fast");
   }
   in.normal = d * (1.0 / dist);
   in.radius_eff_m = Ac.r * Bc.r / sum;
@@ -1048,10 +1049,9 @@ void World::add_wall_contacts() {
           m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body "
             << body_id_[sphere_body_[k]] << " and wall '"
             << (w.name.empty() ? std::to_string(wi) : w.name) << "' at t = " << time_ << " s";
-          throw DemError(
-              m.str(),
-              "the body started inside the wall, the time step is too large, or the wall moves "
-              "too fast");
+          throw overlap_error(k, m.str(),
+                              "the body started inside the wall, the time step "
+                              "is too large, or the wall moves too fast");
         }
         ContactInput in;
         in.overlap_m = h.overlap;
@@ -1366,6 +1366,37 @@ void World::check_energy() {
                    "a numerical instability: reduce time_step_s (rotation of bodies with small "
                    "inertia is the usual cause) or check the contact parameters");
   }
+}
+
+DemError World::overlap_error(size_t k, const std::string& what, const std::string& usual) const {
+  // The overlap at which the sphere's elastic force against a flat wall carries its body's
+  // weight (the normal slot's own law, by bisection). A body at the bottom of a pile carries
+  // the weight of many, so a contact that gives way by more than 1 % under one body's weight
+  // reaches the detector's 50 % under a few dozen: the spring is too soft, whatever the step.
+  const double r = radius_[k];
+  const double weight_N = bodies_[sphere_body_[k]].mass_kg * settings_.gravity_m_s2.norm();
+  if (!(weight_N > 0) || !(r > 0)) return DemError(what, usual);
+  double lo = 0, hi = r;
+  if (law_.elastic_force_estimate_N(r, hi) < weight_N) {
+    lo = hi;
+  } else {
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (law_.elastic_force_estimate_N(r, mid) < weight_N ? lo : hi) = mid;
+    }
+  }
+  const double fraction = lo / r;
+  if (!(fraction > 0.01)) return DemError(what, usual);
+  std::ostringstream m;
+  m << "the contact is too soft for the load: a body's weight alone presses it into a wall by ";
+  if (fraction >= 1)
+    m << "more than its radius";
+  else
+    m << std::setprecision(2) << 100 * fraction << " % of its radius";
+  m << ", and a body under a pile carries many: raise kn_N_m or youngs_modulus_Pa until that is "
+       "under 1 %; otherwise "
+    << usual;
+  return DemError(what, m.str(), DemError::Source::contact_law);
 }
 
 void World::run_until(double t_s) {

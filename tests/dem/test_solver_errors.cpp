@@ -34,6 +34,40 @@ TEST(SolverErrors, DeepOverlapStopsTheRunNamingTheLikelyCause) {
   }
 }
 
+// A 10 mm sphere of 2610 kg/m3 weighs m g = 0.107 N. On a 2 N/m spring its weight alone would
+// press it 54 mm into the floor, five radii; on 20 N/m, 5.4 mm, 54 % of its radius. Either way
+// the detector stops the fall, and the error says the contact is too soft (and is the contact
+// law's, not the run's). On 1e5 N/m the weight presses it 1.1 um in (0.01 %): a sphere started
+// 6 mm inside the floor there has the usual causes.
+TEST(SolverErrors, AContactTooSoftToCarryABodysWeightIsNamedAsTheCauseOfADeepOverlap) {
+  auto fall = [](double kn_N_m, double z_m) {
+    dem::World w(
+        dem::ContactLaw::from_params(testdem::contact({{"normal", "linear"}, {"kn_N_m", kn_N_m}})),
+        testdem::settings(1e-5));
+    w.add_wall(testdem::floor_plane());
+    w.add_body(
+        dem::sphere_body({{Eigen::Vector3d::Zero(), 0.01}}, 2610, Eigen::Vector3d(0, 0, z_m)));
+    try {
+      w.run_until(1.0);
+    } catch (const dem::DemError& e) {
+      return e;
+    }
+    return dem::DemError("no error");
+  };
+  const dem::DemError soft = fall(2.0, 0.0099);
+  EXPECT_NE(std::string(soft.what()).find("overlap of"), std::string::npos) << soft.what();
+  EXPECT_NE(soft.hint().find("too soft for the load"), std::string::npos) << soft.hint();
+  EXPECT_NE(soft.hint().find("more than its radius"), std::string::npos) << soft.hint();
+  EXPECT_EQ(soft.source(), dem::DemError::Source::contact_law);
+  const dem::DemError softer = fall(20.0, 0.0099);
+  EXPECT_NE(softer.hint().find("by 54 % of its radius"), std::string::npos) << softer.hint();
+  const dem::DemError stiff = fall(1e5, 0.004);
+  EXPECT_NE(std::string(stiff.what()).find("overlap of"), std::string::npos) << stiff.what();
+  EXPECT_EQ(stiff.hint().find("too soft"), std::string::npos) << stiff.hint();
+  EXPECT_NE(stiff.hint().find("started inside the wall"), std::string::npos) << stiff.hint();
+  EXPECT_EQ(stiff.source(), dem::DemError::Source::unspecified);
+}
+
 TEST(ContactLaw, UnknownModelsAndMissingCoefficientsNameTheKey) {
   auto msg = [](const dem::Params& p) {
     try {

@@ -80,7 +80,9 @@ Runner add_experiment(CLI::App& app) {
     try {
       r = dem::run_experiment(a->name, lib, props, o);
     } catch (const dem::DemError& e) {
-      print_error(a->library, e.what(), e.hint());
+      // A contact too soft for the load is the properties' fault; the rest, the run's.
+      print_error(e.source() == dem::DemError::Source::contact_law ? a->props : a->library,
+                  e.what(), e.hint());
       return kExitBadInput;
     }
     const nlohmann::json j = result_json(r);

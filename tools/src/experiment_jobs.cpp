@@ -56,7 +56,8 @@ void run_experiment_jobs(std::vector<ExperimentJob>& jobs, const clumplib::Libra
     try {
       jobs[i].result = dem::run_experiment(jobs[i].experiment, lib, jobs[i].props, o);
     } catch (const dem::DemError& e) {
-      jobs[i].error = e.what();
+      // (With its hint: a job's error is printed after the others have run, and alone.)
+      jobs[i].error = e.hint().empty() ? e.what() : std::string(e.what()) + " (" + e.hint() + ")";
     }
     std::lock_guard<std::mutex> lock(io);
     std::fprintf(stderr, "[%zu/%zu] %s\n", ++done, jobs.size(), jobs[i].label.c_str());

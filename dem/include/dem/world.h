@@ -11,6 +11,7 @@
 
 #include "clumplib/Clump.h"
 #include "dem/contact/contact_law.h"
+#include "dem/dem_error.h"
 
 namespace dem {
 
@@ -373,6 +374,10 @@ class World {
   std::vector<std::pair<size_t, Eigen::Vector3d>> hand_moves_;  // this step's, for the work
   double potential_energy_J() const;
   void check_energy();
+  // The error of an overlap beyond max_overlap_fraction at sphere k: its hint gives the usual
+  // causes, led by a contact too soft for the load when the body's own weight alone presses it
+  // in far (then the error is the contact law's).
+  DemError overlap_error(size_t k, const std::string& what, const std::string& usual) const;
 };
 
 struct World::State {

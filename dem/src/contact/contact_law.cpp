@@ -129,4 +129,11 @@ double ContactLaw::stiffness_estimate_N_m(double radius_eff_m, double overlap_m)
   return models_[0]->normal(in, coef_.values[0]).stiffness_N_m;
 }
 
+double ContactLaw::elastic_force_estimate_N(double radius_eff_m, double overlap_m) const {
+  ContactInput in;
+  in.radius_eff_m = radius_eff_m;
+  in.overlap_m = overlap_m;
+  return models_[0]->normal(in, coef_.values[0]).force_N;
+}
+
 }  // namespace dem

@@ -125,6 +125,8 @@ class ContactLaw {
   double particle_friction() const { return friction_; }
   // The largest stiffness the law can reach at a given overlap scale (for the time step).
   double stiffness_estimate_N_m(double radius_eff_m, double overlap_m) const;
+  // The normal slot's elastic force at an overlap, without damping (N): for a blow-up's cause.
+  double elastic_force_estimate_N(double radius_eff_m, double overlap_m) const;
 
  private:
   const SubModel* models_[4] = {nullptr, nullptr, nullptr, nullptr};
