@@ -103,6 +103,7 @@ rockclump_test(test_dem
   dem/test_settled_column.cpp
   dem/test_pair_pass.cpp
   dem/test_solver_errors.cpp
+  dem/test_params.cpp
   dem/test_contact_law.cpp
   dem/test_wall_lists.cpp
   dem/test_tube_wall.cpp

@@ -1,6 +1,8 @@
 #include "dem/params.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "dem/dem_error.h"
 
@@ -36,6 +38,17 @@ double Params::number(const std::string& key) const {
 }
 double Params::number(const std::string& key, double fallback) const {
   return has(key) ? number(key) : fallback;
+}
+
+long long Params::whole_number(const std::string& key, long long fallback, long long min,
+                               long long max, const std::string& hint) const {
+  if (!has(key)) return fallback;
+  const double d = number(key);
+  if (!(d >= static_cast<double>(min) && d <= static_cast<double>(max) && d == std::floor(d)))
+    throw DemError(where_of(key) + ": must be a whole number from " + std::to_string(min) + " to " +
+                       std::to_string(max),
+                   hint.empty() ? "e.g. " + std::to_string(std::clamp(fallback, min, max)) : hint);
+  return static_cast<long long>(d);
 }
 
 bool Params::flag(const std::string& key, bool fallback) const {

@@ -44,8 +44,12 @@ Properties read_properties(const Params& p) {
     throw DemError(w.where_of("friction") + ": wall friction above 10 is not plausible",
                    "use 0 to 2");
   out.time_step_safety = p.number("time_step_safety", 0.2);
-  if (!(out.time_step_safety > 0 && out.time_step_safety <= 1))
-    throw DemError(p.where_of("time_step_safety") + ": must be in (0, 1]", "0.2 is the default");
+  // Below 0.01 a lab test takes over twenty times the steps of the default for no accuracy a
+  // linear or Hertzian contact resolves (at 1e-9 a five-clump wall-friction test printed nothing
+  // past its first line in a minute).
+  if (!(out.time_step_safety >= 0.01 && out.time_step_safety <= 1))
+    throw DemError(p.where_of("time_step_safety") + ": must be from 0.01 to 1",
+                   "0.2 is the default");
   p.reject_unused("docs/experiments.md");
   return out;
 }

@@ -214,17 +214,23 @@ Scenario build_scenario(const Params& p) {
         throw DemError(in->where_of("library") + ": " + e.what(),
                        "build it with rockclump library build");
       }
-      is.spheres_per_clump = static_cast<int>(in->number("spheres_per_clump", 10));
+      is.spheres_per_clump = static_cast<int>(in->whole_number("spheres_per_clump", 10, 1, 1000));
       try {
         is.mass_model = clumplib::parse_mass_model(in->text("mass_model", "mesh"));
       } catch (const std::invalid_argument& e) {
         throw DemError(in->where_of("mass_model") + ": " + e.what(), "");
       }
-      is.count = static_cast<int>(in->number("count", 0));
+      // (Absent: 0, and then a mass is needed.)
+      is.count = static_cast<int>(in->whole_number("count", 0, 1, 100000000, "e.g. 200"));
       is.mass_kg = in->number("mass_kg", 0);
+      if (in->has("mass_kg") && !(is.mass_kg > 0))
+        throw DemError(in->where_of("mass_kg") + ": must be positive", "e.g. 2.5 (kg)");
+      if (in->has("count") && in->has("mass_kg"))
+        throw DemError(in->where() + ": give a count or a mass, not both", "e.g. \"count\": 200");
       is.region_min_m = vec3(*in, "region_min_m");
       is.region_max_m = vec3(*in, "region_max_m");
-      is.seed = static_cast<uint64_t>(in->number("seed", 1));
+      // (Up to 2^53: a double holds every whole number below it.)
+      is.seed = static_cast<uint64_t>(in->whole_number("seed", 1, 0, 9007199254740992LL));
       const double rho = in->number("particle_density_kg_m3", lib.particle_density_kg_m3);
       if (!(rho > 0))
         throw DemError(in->where_of("particle_density_kg_m3") + ": must be positive", "");

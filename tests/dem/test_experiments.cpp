@@ -297,6 +297,14 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
                                         {"method", std::string("excavation")}})),
             "--set bed: the annular bed is for vertical tubes");
   EXPECT_EQ(refusal("tunnel", settings({{"method", 3.0}})), "--set method: must be a string");
+  // A count of steps is whole (2.5 was taken as 2), and a setting of the other method is not
+  // ignored.
+  EXPECT_EQ(refusal("tunnel", settings({{"method", std::string("excavation")}, {"steps", 2.5}})),
+            "--set steps: must be a whole number from 1 to 12");
+  EXPECT_EQ(refusal("tunnel", settings({{"steps", 4.0}})), "--set steps: is for method=excavation");
+  EXPECT_EQ(
+      refusal("tunnel", settings({{"method", std::string("excavation")}, {"diameter_mm", 15.0}})),
+      "--set diameter_mm: is for method=tube");
   EXPECT_EQ(refusal("fill", settings({{"bed", std::string("layered")}})),
             "--set bed: unknown key 'bed'");
   EXPECT_EQ(refusal("compression", settings({{"lever_ratio", 0.0}})),

@@ -29,6 +29,11 @@ class Params {
   // Each getter marks the key as used and throws DemError naming the place for a wrong type.
   double number(const std::string& key) const;  // required
   double number(const std::string& key, double fallback) const;
+  // A count, a seed, a number of steps: a whole number in [min, max] (a fraction or a value
+  // beyond an int's range was truncated or overflowed by a cast).
+  // (The hint, unless given: "e.g. " the fallback.)
+  long long whole_number(const std::string& key, long long fallback, long long min, long long max,
+                         const std::string& hint = "") const;
   bool flag(const std::string& key, bool fallback) const;
   std::string text(const std::string& key) const;
   std::string text(const std::string& key, const std::string& fallback) const;

@@ -56,7 +56,7 @@ Setup read_setup(const Params& p) {
   s.method = p.text("method", s.method);
   s.axis = p.text("axis", s.axis);
   s.diameter_m = p.number("diameter_mm", 1000 * s.diameter_m) / 1000;
-  s.steps = static_cast<int>(p.number("steps", s.steps));
+  s.steps = static_cast<int>(p.whole_number("steps", s.steps, 1, 12));
   s.tube_friction = p.number("tube_friction", s.tube_friction);
   auto bad = [&](const std::string& key, const std::string& what, const std::string& hint) {
     throw DemError(p.where_of(key) + ": " + what, hint);
@@ -69,9 +69,15 @@ Setup read_setup(const Params& p) {
     bad("axis", "unknown axis '" + s.axis + "'", "one of horizontal, vertical");
   if (!(s.diameter_m >= 0.005 && s.diameter_m <= 0.2))
     bad("diameter_mm", "must be between 5 and 200", "the study used 15, 30 and 60 (90, 120)");
-  if (s.steps < 1 || s.steps > 12) bad("steps", "must be between 1 and 12", "e.g. 6");
   if (!(s.tube_friction >= 0 && s.tube_friction <= 2))
     bad("tube_friction", "must be between 0 and 2", "0 (smooth, the default) to about 1");
+  // A setting of the other method would be ignored without a word: refused instead.
+  if (s.method == "tube" && p.has("steps"))
+    bad("steps", "is for method=excavation", "a tube is withdrawn in one go");
+  if (s.method == "excavation")
+    for (const char* key : {"diameter_mm", "tube_friction"})
+      if (p.has(key))
+        bad(key, "is for method=tube", "an excavation zone grows by 15 mm a step: set steps");
   if (s.bed == "layered" && s.axis != "horizontal")
     bad("bed", "the layered bed is for horizontal tunnels", "use bed=annular for vertical ones");
   if (s.bed == "annular" && (s.axis != "vertical" || s.method != "tube"))
