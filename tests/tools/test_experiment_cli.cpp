@@ -177,4 +177,24 @@ TEST(SweepCli, AGridOfWallFrictionsGivesATableAndAPlot) {
                                 "' --vary wall.friction=-1,0.5 -o '" + d.file("y") + "'");
   EXPECT_EQ(neg.exit_code, 2);
   EXPECT_NE(neg.err.find("wall friction must not be negative"), std::string::npos) << neg.err;
+  // A grid is the product of its axes: three of 1000 values are refused before any memory goes
+  // to them (they filled 8 GB), and a key varied twice is not left to the last --vary.
+  const auto huge = testshapes::run_rockclump(
+      "sweep wall-friction --library '" + lib + "' --props '" + props +
+      "' --vary wall.friction=0.1:1:1000 --vary contact.friction=0.1:1:1000 --vary "
+      "contact.damping_ratio=0.1:0.5:1000 -o '" +
+      d.file("h") + "'");
+  EXPECT_EQ(huge.exit_code, 2);
+  EXPECT_EQ(huge.err,
+            "error: --vary: a grid of 1e+09 points, more than 10000 (fewer values, or split the "
+            "sweep into several)\n");
+  const auto twice =
+      testshapes::run_rockclump("sweep wall-friction --library '" + lib + "' --props '" + props +
+                                "' --vary wall.friction=0.3,0.6 --vary "
+                                "wall.friction=0.9 -o '" +
+                                d.file("t") + "'");
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_EQ(twice.err,
+            "error: --vary: 'wall.friction' is varied twice (give all its values in one --vary)\n");
+  EXPECT_FALSE(std::filesystem::exists(d.file("h")));
 }

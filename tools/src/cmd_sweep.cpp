@@ -25,6 +25,9 @@
 namespace rockclump_cli {
 namespace {
 
+// The most grid points one sweep runs (the study's Fig. 6 has 10).
+constexpr int kMaxGridPoints = 10000;
+
 struct Axis {
   std::string key;
   std::vector<nlohmann::json> values;
@@ -111,8 +114,23 @@ Runner add_sweep(CLI::App& app) {
       Axis ax;
       std::string why;
       if (!parse_vary(v, ax, why)) return print_error("--vary", "'" + v + "': " + why, ""), 2;
+      for (const Axis& other : axes)
+        if (other.key == ax.key)
+          return print_error("--vary", "'" + ax.key + "' is varied twice",
+                             "give all its values in one --vary"),
+                 kExitBadInput;
       axes.push_back(ax);
     }
+    // The grid is the product of the axes: three of 1000 values made 1e9 grid points, which
+    // filled 8 GB of memory before the first ran.
+    double grid_points = 1;
+    for (const Axis& ax : axes) grid_points *= static_cast<double>(ax.values.size());
+    if (grid_points > kMaxGridPoints)
+      return print_error("--vary",
+                         "a grid of " + text_of(grid_points) + " points, more than " +
+                             std::to_string(kMaxGridPoints),
+                         "fewer values, or split the sweep into several"),
+             kExitBadInput;
     dem::Params settings("--set");
     if (!parse_settings(a->settings, settings)) return kExitBadInput;
     try {
