@@ -122,3 +122,25 @@ TEST(BadInputs, ACommandLineThatDoesNotParseGetsOneErrorLineNamingTheCommand) {
   }
   EXPECT_EQ(testshapes::run_rockclump("fit --help").exit_code, 0);
 }
+
+// The main job's scans: a mistyped folder is refused before an output folder is made for it (it
+// was taken as one scan that failed, after the output folder and its inspect.json were written),
+// and a folder with no scan in it says which files count.
+TEST(BadInputs, TheMainJobOnAFolderThatIsNotThereOrHoldsNoScanWritesNothing) {
+  testshapes::TempDir d;
+  const std::string out = d.file("out");
+  const auto missing =
+      testshapes::run_rockclump_limited({"run", d.file("scnas"), "--quick", "-o", out}, {});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.err, "error: " + d.file("scnas") +
+                             ": no such file or folder (name a folder of scans, or none for the "
+                             "default rocks)\n");
+  std::filesystem::create_directories(d.file("empty"));
+  d.write("empty/notes.txt", "scans to come\n");
+  const auto empty =
+      testshapes::run_rockclump_limited({"run", d.file("empty"), "--quick", "-o", out}, {});
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_EQ(empty.err,
+            "error: " + d.file("empty") + ": no scan files found (.stl, .ply, .obj or .off)\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}

@@ -198,6 +198,13 @@ Runner add_run(CLI::App& app) {
       print_located_error(e.what(), e.hint());
       return kExitBadInput;
     }
+    // A mistyped folder is one error, before an output folder is made for it (it was taken as
+    // one scan that failed, after the output folder and its inspect.json were written).
+    std::error_code exists_ec;
+    if (!fs::exists(a->scans, exists_ec))
+      return print_error(a->scans, "no such file or folder",
+                         "name a folder of scans, or none for the default rocks"),
+             kExitBadInput;
     const std::vector<std::string> files = expand_scan_paths({a->scans});
     if (files.empty())
       return print_error(a->scans, "no scan files found", ".stl, .ply, .obj or .off"),
