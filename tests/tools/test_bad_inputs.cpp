@@ -125,8 +125,9 @@ TEST(BadInputs, ACommandLineThatDoesNotParseGetsOneErrorLineNamingTheCommand) {
 
 // The main job's scans: a mistyped folder is refused before an output folder is made for it (it
 // was taken as one scan that failed, after the output folder and its inspect.json were written),
-// and a folder with no scan in it says which files count.
-TEST(BadInputs, TheMainJobOnAFolderThatIsNotThereOrHoldsNoScanWritesNothing) {
+// a folder with no scan in it says which files count, and scans far from the measured size name
+// their unit.
+TEST(BadInputs, TheMainJobOnAFolderThatIsNotThereHoldsNoScanOrHasTheWrongUnitWritesNothing) {
   testshapes::TempDir d;
   const std::string out = d.file("out");
   const auto missing =
@@ -142,5 +143,22 @@ TEST(BadInputs, TheMainJobOnAFolderThatIsNotThereOrHoldsNoScanWritesNothing) {
   EXPECT_EQ(empty.exit_code, 2);
   EXPECT_EQ(empty.err,
             "error: " + d.file("empty") + ": no scan files found (.stl, .ply, .obj or .off)\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // Scans in mm read as cm are ten times the measured particles' 32 mm: refused at once, with
+  // the unit that fits (they showed only at stage 5, as a compression test that blew up).
+  std::filesystem::create_directories(d.file("scans"));
+  std::filesystem::copy_file(
+      std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/rock_01_equant.stl",
+      d.file("scans/rock.stl"));
+  const auto cm = testshapes::run_rockclump_limited(
+      {"run", d.file("scans"), "--unit", "cm", "--quick", "-o", out}, {});
+  EXPECT_EQ(cm.exit_code, 2);
+  EXPECT_NE(cm.err.find("error: --unit: the scans' median equivalent diameter is "),
+            std::string::npos)
+      << cm.err;
+  EXPECT_NE(cm.err.find(" mm in cm, "), std::string::npos) << cm.err;
+  EXPECT_NE(cm.err.find("times the measured particles' 32 mm (--unit mm makes them "),
+            std::string::npos)
+      << cm.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }

@@ -148,6 +148,46 @@ nlohmann::json load_json_or_null(const fs::path& p) {
   }
 }
 
+// Whether the scans' median equivalent diameter (inspect's rows, in metres after `unit`) is
+// within a factor of 5 of the measured particles' (when the data give it); else prints the
+// error, naming the unit that would bring them nearest, and returns false. (Units differ by 10
+// or more, and data for particles five times larger or smaller are not these particles' data.)
+bool scans_fit_the_measured_size(const nlohmann::json& rows, meshio::Unit unit,
+                                 const dem::MeasuredData& measured) {
+  const double want_m = measured.equivalent_diameter_m;
+  std::vector<double> d;
+  for (const auto& r : rows)
+    if (r.contains("equivalent_diameter_m")) d.push_back(r["equivalent_diameter_m"].get<double>());
+  if (!(want_m > 0) || d.empty()) return true;
+  std::sort(d.begin(), d.end());
+  const double median_m = d[d.size() / 2];
+  const double ratio = median_m / want_m;
+  if (ratio >= 0.2 && ratio <= 5) return true;
+  meshio::Unit best = unit;
+  for (meshio::Unit u :
+       {meshio::Unit::um, meshio::Unit::mm, meshio::Unit::cm, meshio::Unit::m, meshio::Unit::in}) {
+    auto off = [&](meshio::Unit v) {
+      return std::abs(std::log(ratio * meshio::metres_per_unit(v) / meshio::metres_per_unit(unit)));
+    };
+    if (off(u) < off(best)) best = u;
+  }
+  const double best_m = median_m * meshio::metres_per_unit(best) / meshio::metres_per_unit(unit);
+  char what[256], hint[256];
+  std::snprintf(what, sizeof what,
+                "the scans' median equivalent diameter is %.3g mm in %s, %.3g times the measured "
+                "particles' %.3g mm",
+                1e3 * median_m, meshio::unit_name(unit).c_str(), ratio, 1e3 * want_m);
+  if (best != unit && best_m / want_m >= 0.5 && best_m / want_m <= 2)
+    std::snprintf(hint, sizeof hint, "--unit %s makes them %.3g mm",
+                  meshio::unit_name(best).c_str(), 1e3 * best_m);
+  else
+    std::snprintf(hint, sizeof hint,
+                  "the measured data are for other particles: give those of these with "
+                  "--measured");
+  print_error("--unit", what, hint);
+  return false;
+}
+
 }  // namespace
 
 Runner add_run(CLI::App& app) {
@@ -210,12 +250,28 @@ Runner add_run(CLI::App& app) {
       return print_error(a->scans, "no scan files found", ".stl, .ply, .obj or .off"),
              kExitBadInput;
     const fs::path out = a->out;
+    // The output folder is made first (a folder that cannot be made is the first error); when a
+    // check on the scans fails, what it made here is taken away again, so a refused run leaves
+    // nothing behind.
+    fs::path made = out;  // the outermost folder this run makes (empty: none)
+    {
+      std::error_code none;
+      while (!made.empty() && !fs::exists(made, none) && made.has_parent_path() &&
+             !fs::exists(made.parent_path(), none))
+        made = made.parent_path();
+      if (fs::exists(made, none)) made.clear();
+    }
     std::error_code ec;
     fs::create_directories(out / ".stamps", ec);
     if (ec)
       return print_error(a->out, "cannot create the output folder: " + ec.message(),
                          "check permissions"),
              kExitBadInput;
+    auto refuse = [&]() {
+      std::error_code ignored;
+      if (!made.empty()) fs::remove_all(made, ignored);
+      return kExitBadInput;
+    };
     const Stamps stamps{out / ".stamps"};
     Sizes sizes = a->quick ? kQuick : kFull;
     if (particles->count()) sizes.lab_particles = a->particles;
@@ -234,13 +290,15 @@ Runner add_run(CLI::App& app) {
     // 1. inspect
     const fs::path inspect_json = out / "inspect.json";
     const std::string k1 = hex_digits(fingerprint(inputs));
-    if (stamps.fresh("inspect", k1, {inspect_json})) {
+    nlohmann::json rows = nlohmann::json::array();
+    const bool inspected = stamps.fresh("inspect", k1, {inspect_json});
+    if (inspected) {
       stage_line(1, "inspect", "up to date");
-      for (const auto& r : nlohmann::json::parse(std::ifstream(inspect_json)))
+      rows = nlohmann::json::parse(std::ifstream(inspect_json));
+      for (const auto& r : rows)
         if (r.contains("error")) ++bad_scans;
     } else {
       stage_line(1, "inspect", "checking and measuring the scans");
-      nlohmann::json rows = nlohmann::json::array();
       for (const auto& f : files) {
         nlohmann::json r = {{"file", f}};
         try {
@@ -263,6 +321,11 @@ Runner add_run(CLI::App& app) {
         }
         rows.push_back(r);
       }
+    }
+    // Before anything is written: a wrong --unit (rocks a thousand times too large or small)
+    // showed only at stage 5, as a container with no room for the first clump.
+    if (!scans_fit_the_measured_size(rows, unit, measured)) return refuse();
+    if (!inspected) {
       clumplib::atomic_write(inspect_json.string(), rows.dump(1) + "\n");
       stamps.mark("inspect", k1);
     }

@@ -120,7 +120,8 @@ dem::MeasuredData measured_from_json(const nlohmann::json& j, const std::string&
           if (!(d.responses.back().value > 0))
             throw dem::DemError(mw + "/value: must be positive", "the study measured 2610");
         } else if (m.key() == "equivalent_diameter_m") {
-          if (!(finite_number(*m, mw) > 0)) throw dem::DemError(mw + ": must be positive", "");
+          d.equivalent_diameter_m = finite_number(*m, mw);
+          if (!(d.equivalent_diameter_m > 0)) throw dem::DemError(mw + ": must be positive", "");
         } else if (m.key() == "class_fractions") {
           if (!m->is_object()) throw dem::DemError(mw + ": must be an object", "");
           for (auto c = m->begin(); c != m->end(); ++c) {
@@ -189,6 +190,7 @@ nlohmann::json measured_json(const dem::MeasuredData& d, int particles) {
     else
       j["tests"][r.experiment][r.quantity] = value_json(r);
   }
+  if (d.equivalent_diameter_m > 0) j["material"]["equivalent_diameter_m"] = d.equivalent_diameter_m;
   for (const dem::MeasuredCurve& c : d.curves)
     j["tests"][c.experiment]["curves"][c.curve.name] = {{"columns", c.curve.columns},
                                                         {"rows", c.curve.rows}};

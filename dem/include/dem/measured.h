@@ -25,6 +25,9 @@ struct MeasuredCurve {
 
 struct MeasuredData {
   std::string source;  // where the numbers come from (a paper, a lab, rockclump measure)
+  // The particles' equivalent diameter (m) when the data give it, else 0: a check on the size
+  // of the scans calibrated against them (their unit).
+  double equivalent_diameter_m = 0;
   std::vector<Response> responses;
   std::vector<MeasuredCurve> curves;
   // Inputs: key "experiment.quantity". Output: the response or nullptr.
