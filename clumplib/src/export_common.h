@@ -20,8 +20,10 @@ struct ExportTemplate {
   double min_radius_m = 0, max_radius_m = 0;
 };
 
-// Per-sphere masses matching the template's mass and centre of mass (point_masses); an
-// ExportError naming the template where none can.
+// Per-sphere masses matching the template's mass and centre of mass (point_masses), or, for a
+// centre of mass at most kCentreOfMassShiftFraction of the bounding radius outside the hull of
+// the sphere centres, the hull's nearest point; an ExportError naming the template where none can.
+constexpr double kCentreOfMassShiftFraction = 1e-3;
 std::vector<double> centred_point_masses(const ExportTemplate& t);
 
 // One entry per library template with the requested N, in library order.

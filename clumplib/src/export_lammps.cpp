@@ -40,6 +40,12 @@ double tsuji_coefficient(double beta) {
 
 std::vector<ExportedFile> export_lammps(const Library& lib, const ExportOptions& opt,
                                         const std::vector<ExportTemplate>& ts) {
+  // LAMMPS 2022 (Debian 12's) crashes in fix pour (Atom::map_set) on one-atom rigid molecules:
+  // the example deck of a one-sphere export died with a segmentation fault at its first step.
+  if (opt.spheres < 2)
+    throw ExportError(
+        "LAMMPS's fix pour crashes on one-atom rigid molecules (LAMMPS 2022; a clump of one "
+        "sphere is a plain granular atom there: export N of 2 or more)");
   std::vector<ExportedFile> files;
   const int T = static_cast<int>(ts.size());
   std::ostringstream mols;

@@ -83,12 +83,70 @@ std::vector<ExportTemplate> export_templates(const Library& lib, const ExportOpt
   return out;
 }
 
+namespace {
+
+// The point of the convex hull of the sphere centres nearest to x: min |C p - x| over the
+// simplex p >= 0, sum p = 1, by accelerated projected gradient (FISTA, Beck & Teboulle 2009) with
+// the sort-based projection onto the simplex (Duchi et al. 2008).
+Eigen::Vector3d nearest_point_of_hull(const std::vector<Sphere>& spheres,
+                                      const Eigen::Vector3d& x) {
+  const int n = static_cast<int>(spheres.size());
+  Eigen::Matrix3Xd C(3, n);
+  for (int i = 0; i < n; ++i) C.col(i) = spheres[i].centre_m;
+  const double L = std::max(C.squaredNorm(), 1e-300);  // >= the gradient's Lipschitz constant
+  auto project = [n](Eigen::VectorXd v) {
+    std::vector<double> u(v.data(), v.data() + n);
+    std::sort(u.begin(), u.end(), std::greater<double>());
+    double sum = 0, theta = 0;
+    for (int k = 0; k < n; ++k) {
+      sum += u[k];
+      const double t = (sum - 1) / (k + 1);
+      if (u[k] - t > 0) theta = t;
+    }
+    return Eigen::VectorXd((v.array() - theta).max(0.0));
+  };
+  Eigen::VectorXd p = Eigen::VectorXd::Constant(n, 1.0 / n), y = p;
+  double tk = 1;
+  for (int it = 0; it < 20000; ++it) {
+    const Eigen::VectorXd next = project(y - C.transpose() * (C * y - x) / L);
+    const double tn = 0.5 * (1 + std::sqrt(1 + 4 * tk * tk));
+    y = next + ((tk - 1) / tn) * (next - p);
+    const double moved = (next - p).lpNorm<1>();
+    p = next, tk = tn;
+    if (moved < 1e-15) break;
+  }
+  return C * p;
+}
+
+}  // namespace
+
 std::vector<double> centred_point_masses(const ExportTemplate& t) {
   try {
     return point_masses(t.body.spheres, t.body.mass_kg, Eigen::Vector3d::Zero());
   } catch (const std::invalid_argument& e) {
-    throw ExportError("template " + t.source->name + ": " + e.what() +
-                      " (use more spheres per clump)");
+    // A centre of mass just outside the centres' hull: a union's, measured on a voxel grid, a
+    // hair off a lone sphere's centre or off the line of two (0.6 um off one of 11 mm). The
+    // masses then put gravity's point of action at the hull's nearest point, within a thousandth
+    // of the clump's size of the true centre (the engines take the body's mass, centre and
+    // inertia as given), so gravity's spurious torque is below 0.1 % of m g r.
+    const Eigen::Vector3d q = nearest_point_of_hull(t.body.spheres, Eigen::Vector3d::Zero());
+    // (Nudged towards the centres' mean, so that it is inside the hull, not on its boundary,
+    // where some mass would have to be zero.)
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Sphere& sp : t.body.spheres) mean += sp.centre_m / t.body.spheres.size();
+    const Eigen::Vector3d inside = q + 1e-4 * (mean - q);
+    if (inside.norm() <= kCentreOfMassShiftFraction * t.bounding_radius_m) {
+      try {
+        return point_masses(t.body.spheres, t.body.mass_kg, inside);
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    char off[32];
+    std::snprintf(off, sizeof off, "%.3g", 1e3 * q.norm());
+    throw ExportError("template " + t.source->name + ": " + e.what() + ": it is " + off +
+                      " mm outside them" +
+                      " (use more spheres per clump, or --mass-model union, whose centre of mass "
+                      "is the spheres')");
   }
 }
 

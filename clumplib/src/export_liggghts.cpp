@@ -11,6 +11,12 @@ namespace clumplib::detail {
 
 std::vector<ExportedFile> export_liggghts(const Library& lib, const ExportOptions& opt,
                                           const std::vector<ExportTemplate>& ts) {
+  // LIGGGHTS 3.8 stops on a one-sphere multisphere template ("illegal number of spheres",
+  // fix_template_multiplespheres.cpp:92), and a lone sphere is its particletemplate/sphere.
+  if (opt.spheres < 2)
+    throw ExportError(
+        "LIGGGHTS's multisphere templates need at least 2 spheres (a clump of one sphere is a "
+        "plain particletemplate/sphere there: export N of 2 or more)");
   std::vector<ExportedFile> files;
   const int T = static_cast<int>(ts.size());
   const std::vector<long> seeds = primes_from(15485863, T + 2);

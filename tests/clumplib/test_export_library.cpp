@@ -274,3 +274,107 @@ TEST(ExportLibrary, AMissingSphereCountNamesTheTemplate) {
   }
   EXPECT_THROW(clumplib::parse_export_target("abaqus"), std::invalid_argument);
 }
+
+namespace {
+
+// One template of one or two spheres whose mass model's centre of mass is `offset_m` off the
+// centres (the body frame has its origin at the centre of mass).
+clumplib::Library few_spheres(int n, const Eigen::Vector3d& offset_m) {
+  clumplib::Library L;
+  L.particle_density_kg_m3 = 2610;
+  clumplib::Template t;
+  t.name = "pebble";
+  t.shape_class = "equant";
+  clumplib::TemplateClump tc;
+  tc.spheres = n;
+  for (int i = 0; i < n; ++i) {
+    clumplib::Sphere sp;
+    sp.centre_m = Eigen::Vector3d(n == 1 ? 0.0 : (i ? 0.004 : -0.003), 0, 0);
+    sp.radius_m = 0.011;
+    tc.clump.spheres.push_back(sp);
+  }
+  for (auto kind : clumplib::kMassModelKinds) {
+    auto& m = tc.clump.mass_models[static_cast<int>(kind)];
+    m.mass_kg = 0.0145;
+    m.centre_of_mass_m = offset_m;
+    m.inertia_kgm2 = 0.4 * m.mass_kg * 0.011 * 0.011 * Eigen::Matrix3d::Identity();
+  }
+  t.clumps.push_back(tc);
+  L.templates.push_back(t);
+  L.classes = clumplib::class_statistics(L.templates);
+  return L;
+}
+
+// The per-atom masses of the one molecule file: their sum and first moment about the header's
+// centre of mass (0 0 0).
+std::pair<double, Eigen::Vector3d> atom_sums(const std::string& mol) {
+  std::istringstream in(mol.substr(mol.find("Coords\n\n") + 8));
+  std::vector<Eigen::Vector3d> x;
+  std::string line;
+  while (std::getline(in, line) && !line.empty()) {
+    std::istringstream l(line);
+    int id;
+    Eigen::Vector3d c;
+    l >> id >> c.x() >> c.y() >> c.z();
+    x.push_back(c);
+  }
+  std::istringstream ms(mol.substr(mol.find("Masses") + 6));
+  double sum = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  for (const auto& c : x) {
+    int id;
+    double mi;
+    ms >> id >> mi;
+    EXPECT_GT(mi, 0);
+    sum += mi, first += mi * c;
+  }
+  return {sum, first};
+}
+
+}  // namespace
+
+// A union's centre of mass, measured on a voxel grid, lies a hair off a lone sphere's centre
+// (0.6 um off one of 11 mm in a fit of rock_01) or off the line of two: no positive masses put
+// the atoms' centre there, and the export was refused. Within a thousandth of the clump's size
+// it now takes the hull's nearest point (the engines get the exact centre, mass and inertia in
+// their headers; only gravity's point of action moves). A mesh centre of mass 2 % of the radius
+// off a lone sphere is still refused, with the distance. LIGGGHTS and LAMMPS take no one-sphere
+// clumps (LIGGGHTS stops on the template, LAMMPS 2022's fix pour crashed on it).
+TEST(ExportLibrary, ACentreOfMassAHairOutsideTheSphereCentresStillExportsAndAFarOneIsRefused) {
+  clumplib::ExportOptions o;
+  o.mass_model = clumplib::MassModelKind::union_;
+  o.pour_count = 5;
+  // One sphere: 0.7 um off its centre (Yade only); two: 0.2 mm along their line and 0.67 um off.
+  o.spheres = 1;
+  EXPECT_NO_THROW(clumplib::export_library(few_spheres(1, Eigen::Vector3d(6e-7, -3e-7, 2e-7)),
+                                           ExportTarget::yade, o));
+  o.spheres = 2;
+  const auto L = few_spheres(2, Eigen::Vector3d(0.0002, 6e-7, -3e-7));
+  for (ExportTarget to : {ExportTarget::lammps, ExportTarget::yade, ExportTarget::liggghts})
+    EXPECT_NO_THROW(clumplib::export_library(L, to, o));
+  const auto files = clumplib::export_library(L, ExportTarget::lammps, o);
+  const auto [sum, first] = atom_sums(file(files, "clump_pebble.mol").bytes);
+  EXPECT_NEAR(sum, 0.0145, 1e-15);
+  // The atoms' centre: within 1e-3 of the bounding radius (about 15 mm) of the true one, and
+  // not at it (it is the hull's point).
+  EXPECT_LT((first / sum).norm(), 1e-3 * 0.011);
+  EXPECT_GT((first / sum).norm(), 5e-7);
+
+  o.spheres = 1;
+  o.mass_model = clumplib::MassModelKind::mesh;
+  try {
+    clumplib::export_library(few_spheres(1, Eigen::Vector3d(0.0002, 0, 0)), ExportTarget::yade, o);
+    FAIL();
+  } catch (const clumplib::ExportError& e) {
+    EXPECT_NE(std::string(e.what()).find("it is 0.2 mm outside them"), std::string::npos)
+        << e.what();
+  }
+  for (ExportTarget to : {ExportTarget::lammps, ExportTarget::liggghts}) {
+    try {
+      clumplib::export_library(few_spheres(1, Eigen::Vector3d::Zero()), to, o);
+      FAIL();
+    } catch (const clumplib::ExportError& e) {
+      EXPECT_NE(std::string(e.what()).find("export N of 2 or more"), std::string::npos) << e.what();
+    }
+  }
+}
