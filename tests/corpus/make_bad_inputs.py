@@ -176,6 +176,8 @@ def entries():
         edited(MEASURED, ["format"], 7))
     add("measured", "unknown_test", "a lab test rockclump does not know",
         edited(MEASURED, ["tests", "shear_box"], {"angle_deg": {"value": 30, "uncertainty": 1}}))
+    add("measured", "no_lab_test", "the material alone, no lab test to calibrate against",
+        edited(MEASURED, ["tests"], delete=True))
     add("measured", "zero_uncertainty", "an uncertainty of zero",
         edited(MEASURED, ["tests", "repose", "angle_deg", "uncertainty"], 0))
     add("measured", "huge_uncertainty", "an uncertainty of 1e308 (its square overflowed)",

@@ -265,6 +265,8 @@ TEST(MeasuredFile, BadFilesAreRefusedNamingThePlace) {
       {R"({"format": "rockclump-measured", "version": 1, "material": {"particle_density_kg_m3": {"value": -5, "uncertainty": 1}}})",
        "/material/particle_density_kg_m3"},
       {R"({"format": "rockclump-measured", "version": 1})", "no measured response"},
+      {R"({"format": "rockclump-measured", "version": 1, "material": {"particle_density_kg_m3": {"value": 2610, "uncertainty": 26}}})",
+       "/tests: holds no lab test's response"},
       {R"({"format": "rockclump-measured", "version": 1, "tests": {"compression": {"curves": {"load_displacement": {"columns": ["a", "b"], "rows": [[1]]}}}}})",
        "/rows/0"},
   };
@@ -348,6 +350,26 @@ TEST(Calibrate, AnOptimumWhoseRunBlowsUpIsTriedHalfwayBackAndTheFitEndsNoWorseTh
   EXPECT_LT(c.final.kn_N_m, 0.75 * start.kn_N_m) << log;  // it moved towards the measured
   EXPECT_LT(std::abs(c.final_lab.value.at(key) - d.responses[0].value),
             std::abs(stiffness(start.kn_N_m) - d.responses[0].value));
+}
+
+// Each microproperty is calibrated against the response it mostly sets when the data hold it,
+// and held at its start when not: a lab that measured only the tilt test calibrates the wall
+// friction alone (such data were refused, after minutes of full-size fills, for lacking a bulk
+// density). Data holding none of the four are refused.
+TEST(Calibrate, AMicropropertyWhoseResponseIsNotMeasuredIsHeldAtItsStart) {
+  const std::vector<std::string> free = {"particle_density_kg_m3", "friction", "wall_friction",
+                                         "kn_N_m"};
+  dem::MeasuredData d;
+  d.responses.push_back({"material", "particle_density_kg_m3", 2610, 26});
+  d.responses.push_back({"wall-friction", "friction_coefficient", 0.62, 0.02});
+  const auto order = dem::calibration_order(free, d);
+  ASSERT_EQ(order.size(), 1u);
+  EXPECT_EQ(order[0].first, "wall_friction");
+  EXPECT_EQ(order[0].second, "wall-friction.friction_coefficient");
+  d.responses.push_back({"repose", "angle_deg", 36, 1});
+  EXPECT_EQ(dem::calibration_order(free, d).size(), 2u);
+  d.responses = {{"material", "particle_density_kg_m3", 2610, 26}};
+  EXPECT_THROW(dem::calibration_order(free, d), dem::DemError);
 }
 
 // The study's procedure recovers a known truth: the virtual lab measures bulk density and wall

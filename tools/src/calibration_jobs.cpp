@@ -80,6 +80,13 @@ nlohmann::json apply_size_correction(const clumplib::Library& lib, const dem::Me
                       {"measured_particles", measured_particles},
                       {"lab_particles", lab.particles}};
   if (!enabled || measured_particles == lab.particles) return j;
+  // It corrects the fill's bulk density and porosity alone: without them it is minutes of
+  // full-size fills for nothing.
+  const bool fill_measured = d.find("fill.bulk_density_kg_m3") || d.find("fill.porosity");
+  if (!fill_measured) {
+    j["reason"] = "no fill response measured";
+    return j;
+  }
   auto size = [](int n) {
     return n == 0 ? std::string("full size") : std::to_string(n) + " clumps";
   };

@@ -31,7 +31,8 @@ Runner add_calibrate(CLI::App& app) {
   c->add_option("--measured", a->measured, "measured-data file (docs/calibration.md)")->required();
   c->add_option("--library", a->library, "clump library")->required();
   c->add_option("--particles", a->particles,
-                "clumps per test (default: the file's setup.particles, else 60)");
+                "clumps per test (default: the file's setup.particles, else 60)")
+      ->check(CLI::Range(0, 1000000));
   c->add_option("--seeds", a->seeds, "insertion seeds per lab run (default 1)");
   c->add_option("--jobs", a->jobs, "tests run side by side (default 2)");
   c->add_option("--rounds", a->rounds, "passes (stepwise) and verified optima (joint); default 3");

@@ -30,7 +30,8 @@ Runner add_diagnose(CLI::App& app) {
   c->add_option("--measured", a->measured, "measured-data file (docs/calibration.md)")->required();
   c->add_option("--library", a->library, "clump library")->required();
   c->add_option("--particles", a->particles,
-                "clumps per test (default: the file's setup.particles, else 60)");
+                "clumps per test (default: the file's setup.particles, else 60)")
+      ->check(CLI::Range(0, 1000000));
   c->add_option("--seeds", a->seeds, "insertion seeds per lab run (default 1)");
   c->add_option("--noise-seeds", a->noise_seeds, "seeds of the noise estimate (default 3)");
   c->add_option("--candidates", a->candidates, "extensions to try (default: all)")->delimiter(',');

@@ -161,6 +161,13 @@ dem::MeasuredData measured_from_json(const nlohmann::json& j, const std::string&
     }
   }
   if (d.responses.empty()) throw dem::DemError(w + "holds no measured response", "");
+  // (The material alone calibrates nothing: it is where the calibration starts. A file of it
+  // went on to minutes of full-size fills before finding nothing to fit.)
+  if (d.experiments().empty())
+    throw dem::DemError(w + "/tests: holds no lab test's response, so there is nothing to "
+                            "calibrate against",
+                        "e.g. tests.fill.bulk_density_kg_m3 or tests.repose.angle_deg "
+                        "(docs/calibration.md)");
   if (!d.find("material.particle_density_kg_m3"))
     throw dem::DemError(w + "/material/particle_density_kg_m3: missing",
                         "the calibration starts from the measured particle density");

@@ -164,8 +164,9 @@ CalibrationResult calibrate_joint(const clumplib::Library& lib, const MeasuredDa
 // sets (particle density: bulk density; friction: angle of repose; wall friction: the tilt test;
 // kn or E: bulk stiffness; rolling friction: the roll-off angle when measured). Inputs: the free
 // microproperties, in the order wanted; measured data. Output: (microproperty, response key)
-// pairs; rolling friction is left out unless the roll-off angle is measured (the procedures
-// reject measured data that lacks any other of these responses).
+// pairs for the responses the data hold: a microproperty whose response is not measured is left
+// out, and so held at its start (a lab that measured only the tilt test calibrates the wall
+// friction alone; such data were refused). Throws DemError when none is measured.
 std::vector<std::pair<std::string, std::string>> calibration_order(
     const std::vector<std::string>& free, const MeasuredData& measured);
 

@@ -77,7 +77,9 @@ double residual_sigma(const Response& r, const SeedNoise& noise, double share) {
 std::vector<std::pair<std::string, std::string>> calibration_order(
     const std::vector<std::string>& free, const MeasuredData& d) {
   std::vector<std::pair<std::string, std::string>> order;
-  auto add = [&](const std::string& n, const char* key) { order.push_back({n, key}); };
+  auto add = [&](const std::string& n, const char* key) {
+    if (d.find(key)) order.push_back({n, key});
+  };
   for (const auto& n : free) {
     if (n == "particle_density_kg_m3") add(n, "fill.bulk_density_kg_m3");
     if (n == "friction") add(n, "repose.angle_deg");
@@ -87,6 +89,11 @@ std::vector<std::pair<std::string, std::string>> calibration_order(
     if (n == "rolling_friction")
       if (const std::string* k = first_measured(rolling_fit_keys(), d)) add(n, k->c_str());
   }
+  if (order.empty())
+    throw DemError("the measured data hold none of the responses the calibration fits",
+                   "fill.bulk_density_kg_m3, repose.angle_deg, "
+                   "wall-friction.friction_coefficient or "
+                   "compression.bulk_stiffness_full_size_N_m");
   return order;
 }
 
