@@ -263,3 +263,39 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithTheNumbersOfItsJsonAndAKilledRunRe
   for (const auto& [name, bytes] : b)
     EXPECT_TRUE(a.count(name)) << name << " is left over in the resumed run's folder";
 }
+
+// A lab that ran only the tilt test: the main job calibrates the wall friction alone, holds the
+// other microproperties at their start (friction 0.73, kn 1.72 MN/m: the study's rule), runs the
+// lab tests with them, and skips the diagnosis, which needs the study's four responses, saying
+// why in the report; none of this is a failure (exit 0). Such data were refused at the
+// calibration, after its full-size fills, and then failed the diagnosis.
+TEST(RunCli, OnDataOfTheTiltTestAloneTheWallFrictionIsCalibratedAndTheDiagnosisSkipped) {
+  testshapes::TempDir d;
+  std::filesystem::create_directories(d.file("scans"));
+  std::filesystem::copy_file(
+      std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/rock_01_equant.stl",
+      d.file("scans/rock.stl"));
+  const std::string measured = d.write("tilt.json", R"({"format": "rockclump-measured",
+    "version": 1, "source": "a tilt test alone", "setup": {"particles": 0},
+    "material": {"particle_density_kg_m3": {"value": 2610, "uncertainty": 26},
+                 "equivalent_diameter_m": 0.032},
+    "tests": {"wall-friction": {"friction_coefficient": {"value": 0.62, "uncertainty": 0.02}}}})");
+  const std::string out = d.file("out");
+  const auto r = testshapes::run_rockclump_limited(
+      {"run", d.file("scans"), "--measured", measured, "--quick", "-o", out}, {});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("[7/8] diagnose    skipped: the measured data have no "
+                       "fill.bulk_density_kg_m3"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("error:"), std::string::npos) << r.err;
+  const auto props = nlohmann::json::parse(testshapes::slurp(out + "/properties.json"));
+  EXPECT_NEAR(props["wall"]["friction"].get<double>(), 0.62, 0.05);
+  EXPECT_DOUBLE_EQ(props["contact"]["kn_N_m"].get<double>(), 1.72e6);
+  EXPECT_DOUBLE_EQ(props["particle_density_kg_m3"].get<double>(), 2610);
+  EXPECT_TRUE(std::filesystem::exists(out + "/experiments.json"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/diagnosis.json"));
+  EXPECT_NE(testshapes::slurp(out + "/report.html")
+                .find("Not run: the measured data have no fill.bulk_density_kg_m3"),
+            std::string::npos);
+}

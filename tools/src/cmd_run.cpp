@@ -525,7 +525,19 @@ Runner add_run(CLI::App& app) {
     // 7. diagnose
     const fs::path diag_json = out / "diagnosis.json";
     const std::string k7 = hex_digits(fingerprint(lab_key + file_key(cal_json) + " diagnose 3"));
-    if (stamps.fresh("diagnose", k7, {diag_json})) {
+    // The diagnosis calibrates the study's baseline on its four responses: data without one
+    // of them (a lab that ran only some tests) get no diagnosis, and that is no failure.
+    std::string unmeasured;
+    for (const std::string& k : dem::baseline_fit_keys())
+      if (unmeasured.empty() && !measured.find(k)) unmeasured = k;
+    if (!unmeasured.empty()) {
+      stage_line(7, "diagnose",
+                 "skipped: the measured data have no " + unmeasured +
+                     " (the baseline is calibrated on bulk density, angle of repose, bulk "
+                     "stiffness and wall friction)");
+      std::error_code stale;
+      fs::remove(diag_json, stale);  // (an earlier run's, on other data)
+    } else if (stamps.fresh("diagnose", k7, {diag_json})) {
       stage_line(7, "diagnose", "up to date");
     } else {
       stage_line(7, "diagnose",

@@ -12,6 +12,7 @@
 
 #include "cli_common.h"
 #include "clumplib/atomic_write.h"
+#include "dem/diagnose.h"
 #include "dem/measured.h"
 
 namespace rockclump_cli {
@@ -405,10 +406,18 @@ std::string tunnels_section(const fs::path& out, const nlohmann::json& ex) {
   return h.str();
 }
 
-std::string diagnosis_section(const fs::path& out, const nlohmann::json& dg) {
+std::string diagnosis_section(const fs::path& out, const nlohmann::json& dg,
+                              const dem::MeasuredData& measured) {
   std::ostringstream h;
   h << "<h2>Diagnosis: what the calibrated model gets wrong, and why</h2>\n";
-  if (dg.is_null()) return h.str() + "<p class='notyet'>Not run.</p>\n";
+  if (dg.is_null()) {
+    for (const std::string& k : dem::baseline_fit_keys())
+      if (!measured.find(k))
+        return h.str() + "<p class='notyet'>Not run: the measured data have no " + esc(k) +
+               ", and the diagnosis calibrates the study's model on bulk density, angle of "
+               "repose, bulk stiffness and wall friction.</p>\n";
+    return h.str() + "<p class='notyet'>Not run, or it failed (see the run's output).</p>\n";
+  }
   h << "<p>The study's model (linear contact, no rolling resistance, overlaps counted twice in "
        "the mass) calibrated on bulk density, angle of repose, bulk stiffness and wall friction; "
        "every candidate extension re-calibrated and scored by chi<sup>2</sup> plus ln(n) per "
@@ -654,7 +663,7 @@ void write_report(const fs::path& out, const clumplib::Library& lib,
       << calibration_tables(out, cal, "joint") << sweeps_plot(out, cal, measured);
   }
   h << experiments_section(out, ex, measured) << tunnels_section(out, ex);
-  h << diagnosis_section(out, dg);
+  h << diagnosis_section(out, dg, measured);
   // The page checks its own pictures once loaded: a browser test reads these attributes.
   h << "<script>window.addEventListener('load',function(){var ok=0,bad=0;"
        "document.querySelectorAll('img').forEach(function(i){(i.complete&&i.naturalWidth>0)?ok++:"
