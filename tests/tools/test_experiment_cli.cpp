@@ -198,3 +198,19 @@ TEST(SweepCli, AGridOfWallFrictionsGivesATableAndAPlot) {
             "error: --vary: 'wall.friction' is varied twice (give all its values in one --vary)\n");
   EXPECT_FALSE(std::filesystem::exists(d.file("h")));
 }
+
+// The study compares 10, 35 and 75 spheres per clump: a library without one of them is refused
+// before any test runs (all 27 ran into errors, and the table was written full of NaN).
+TEST(StudyCli, ALibraryWithoutTheStudysThreeSizesIsRefusedBeforeAnyTestRuns) {
+  testshapes::TempDir d;
+  const std::string lib = library(d), props = d.write("props.json", kProps);
+  const auto r =
+      testshapes::run_rockclump_limited({"study", "clump-accuracy", "--library", lib, "--props",
+                                         props, "--particles", "10", "-o", d.file("st")},
+                                        {});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "error: " + lib +
+                       ": template rock_01_equant has no clump of 35 spheres: the study compares "
+                       "10, 35 and 75 (build the library with -n 10,35,75)\n");
+  EXPECT_FALSE(std::filesystem::exists(d.file("st")));
+}

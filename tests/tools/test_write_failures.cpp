@@ -184,7 +184,9 @@ TEST(WriteFailures, AnOutputThatCannotBeMadeIsRefusedBeforeAnyRunBegins) {
   const std::string plain = d.write("plain", "a file, not a folder\n");
   const std::string lib = d.file("lib.json");
   ASSERT_EQ(
-      testshapes::run_rockclump("library build '" + kRock + "' -n 3 -o '" + lib + "'").exit_code,
+      // (10, 35 and 75 for the study, which needs them before it checks its output)
+      testshapes::run_rockclump("library build '" + kRock + "' -n 3,10,35,75 -o '" + lib + "'")
+          .exit_code,
       0);
   const std::string props = d.write("props.json", R"({"particle_density_kg_m3": 2610,
     "mass_model": "mesh", "spheres_per_clump": 3, "contact": {"normal": "linear",

@@ -3,6 +3,8 @@
 // repose and compression for 10, 35 and 75 spheres per clump under each mass model, beside the
 // study's figures (Coetzee & Nel 2014, sec. 3.2.1, uncorrected mass).
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -48,8 +50,21 @@ Runner add_study(CLI::App& app) {
     }
     clumplib::Library lib;
     if (!read_library_or_report(a->library, lib)) return kExitBadInput;
+    if (a->particles < 0)
+      return print_error("--particles", "must not be negative", "e.g. 200"), kExitBadInput;
+    if (a->seeds < 1) return print_error("--seeds", "must be at least 1", ""), kExitBadInput;
     const std::vector<std::string> models = {"uncorrected", "union", "mesh"};
     const std::vector<int> Ns = {10, 35, 75};
+    // Every template at every N, before anything runs (a library of other N ran all 27 tests
+    // into errors and wrote a table of NaN).
+    for (const auto& t : lib.templates)
+      for (int n : Ns)
+        if (!t.with_spheres(n))
+          return print_error(a->library,
+                             "template " + t.name + " has no clump of " + std::to_string(n) +
+                                 " spheres: the study compares 10, 35 and 75",
+                             "build the library with -n 10,35,75"),
+                 kExitBadInput;
     const std::vector<std::string> tests = {"fill", "repose", "compression"};
     std::vector<ExperimentJob> jobs;
     for (const auto& m : models)
@@ -93,10 +108,14 @@ Runner add_study(CLI::App& app) {
                      ang = get(m, n, "repose", "angle_deg"),
                      k = get(m, n, "compression", "bulk_stiffness_N_m") / 1e6,
                      kf = get(m, n, "compression", "bulk_stiffness_full_size_N_m") / 1e6;
-        char line[256];
-        std::snprintf(line, sizeof line, "%s,%d,%.1f,%.1f,%.1f,%.4g,%.4g\n", m.c_str(), n, rho, por,
-                      ang, k, kf);
-        csv << line;
+        // A test that failed leaves its cell empty (and null in the JSON), not "nan".
+        auto cell = [](const char* f, double v) {
+          char b[32] = "";
+          if (std::isfinite(v)) std::snprintf(b, sizeof b, f, v);
+          return std::string(b);
+        };
+        csv << m << "," << n << "," << cell("%.1f", rho) << "," << cell("%.1f", por) << ","
+            << cell("%.1f", ang) << "," << cell("%.4g", k) << "," << cell("%.4g", kf) << "\n";
         js.push_back({{"mass_model", m},
                       {"spheres_per_clump", n},
                       {"bulk_density_kg_m3", rho},
