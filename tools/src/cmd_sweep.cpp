@@ -205,10 +205,11 @@ Runner add_sweep(CLI::App& app) {
       }
       for (size_t k = 0; k < names.size(); ++k) {
         const double v = jobs[i].error.empty() ? jobs[i].result.scalar(names[k]) : NAN;
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.6g", v);
+        // A point that failed, or a result this point lacks, is an empty cell, not "nan".
+        char buf[32] = "";
+        if (std::isfinite(v)) std::snprintf(buf, sizeof buf, "%.6g", v);
         csv << buf << (k + 1 < names.size() ? "," : "\n");
-        if (jobs[i].error.empty()) row[names[k]] = v;
+        if (std::isfinite(v)) row[names[k]] = v;
       }
       js.push_back(row);
     }
