@@ -1,5 +1,6 @@
 #include "dem/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -42,6 +43,9 @@ Wall read_wall(const Params& p) {
   w.motion.centre_m = vec3(p, "rotation_centre_m", Eigen::Vector3d::Zero());
   w.start_s = p.number("start_s", 0.0);
   w.end_s = p.number("end_s", INFINITY);
+  if (!(w.end_s > w.start_s))
+    throw DemError(p.where_of("end_s") + ": end_s must be after start_s",
+                   "the wall exists from start_s to end_s");
   if (type == "plane") {
     w.kind = Wall::Kind::plane;
     w.point_m = vec3(p, "point_m");
@@ -56,6 +60,40 @@ Wall read_wall(const Params& p) {
       if (r.size() != 3)
         throw DemError(p.where_of("vertices_m") + ": each vertex needs 3 numbers", "");
       pts.emplace_back(r[0], r[1], r[2]);
+    }
+    // Planar, convex and with an area, as the fan of triangles below needs (a bow-tie, a bent
+    // or a collinear list was taken as given, and made overlapping or empty triangles).
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();  // Newell's normal, |n| = 2 x area
+    double size = 0;
+    for (size_t k = 0; k < pts.size(); ++k) {
+      n += pts[k].cross(pts[(k + 1) % pts.size()]);
+      size = std::max(size, (pts[k] - pts[0]).norm());
+    }
+    if (!(n.norm() > 1e-12 * size * size))
+      throw DemError(p.where_of("vertices_m") +
+                         ": the polygon has no area (its vertices are on one line, or it crosses "
+                         "itself)",
+                     "give the corners of a flat convex polygon in order");
+    n.normalize();
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& q : pts) centre += q / static_cast<double>(pts.size());
+    size_t worst = 0;
+    for (size_t k = 1; k < pts.size(); ++k)
+      if (std::abs(n.dot(pts[k] - centre)) > std::abs(n.dot(pts[worst] - centre))) worst = k;
+    const double off_m = std::abs(n.dot(pts[worst] - centre));
+    if (off_m > 1e-9 * size) {
+      std::ostringstream m;
+      m << p.where_of("vertices_m") << ": the polygon is not flat: vertex " << worst << " is "
+        << off_m << " m off its plane";
+      throw DemError(m.str(), "a polygon wall is flat; use a mesh wall for a bent surface");
+    }
+    for (size_t k = 0; k < pts.size(); ++k) {
+      const Eigen::Vector3d e0 = pts[(k + 1) % pts.size()] - pts[k],
+                            e1 = pts[(k + 2) % pts.size()] - pts[(k + 1) % pts.size()];
+      if (n.dot(e0.cross(e1)) < -1e-12 * size * size)
+        throw DemError(p.where_of("vertices_m") + ": the polygon is not convex at vertex " +
+                           std::to_string((k + 1) % pts.size()),
+                       "give the corners of a convex polygon in order, or use a mesh wall");
     }
     for (size_t k = 1; k + 1 < pts.size(); ++k) w.triangles.push_back({pts[0], pts[k], pts[k + 1]});
   } else if (type == "box") {
@@ -82,6 +120,8 @@ Wall read_wall(const Params& p) {
     if (!(w.radius_m > 0)) throw DemError(p.where_of("radius_m") + ": radius must be positive", "");
     w.axial_min_m = p.number("axial_min_m", -INFINITY);
     w.axial_max_m = p.number("axial_max_m", INFINITY);
+    if (!(w.axial_max_m > w.axial_min_m))
+      throw DemError(p.where_of("axial_max_m") + ": axial_max_m must exceed axial_min_m", "");
     w.two_sided = p.flag("two_sided", false);
   } else if (type == "mesh") {
     w.kind = Wall::Kind::triangles;
@@ -200,7 +240,16 @@ Scenario build_scenario(const Params& p) {
     throw DemError(p.where_of("duration_s") + ": duration must be positive", "");
   sc.world = std::make_unique<World>(ContactLaw::from_params(p.dict("contact")), s);
   if (p.has("walls"))
-    for (const Params* w : p.dicts("walls")) sc.world->add_wall(read_wall(*w));
+    for (const Params* w : p.dicts("walls")) {
+      try {
+        sc.world->add_wall(read_wall(*w));
+      } catch (const DemError& e) {
+        // (read_wall's errors name their key already; the world's are named by the wall.)
+        const std::string what = e.what();
+        if (what.rfind(w->where(), 0) == 0) throw;
+        throw DemError(w->where() + ": " + what, e.hint());
+      }
+    }
   if (p.has("bodies"))
     for (const Params* b : p.dicts("bodies")) sc.world->add_body(read_body(*b));
   if (p.has("insert"))

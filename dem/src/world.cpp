@@ -246,6 +246,20 @@ int World::add_wall(const Wall& w) {
                        " triangles, more than " + std::to_string(kMaxWallTriangles),
                    "decimate the mesh to fewer triangles");
   Wall c = w;
+  if (c.kind == Wall::Kind::triangles) {
+    // A triangle without area (three points on a line, as scans and hand-made lists hold) has
+    // no face to touch and no normal, and its edges are its neighbours': it is left out.
+    auto flat = [](const std::array<Eigen::Vector3d, 3>& t) {
+      const double e = std::max(
+          {(t[1] - t[0]).squaredNorm(), (t[2] - t[1]).squaredNorm(), (t[0] - t[2]).squaredNorm()});
+      return !((t[1] - t[0]).cross(t[2] - t[0]).norm() > 1e-12 * e);
+    };
+    c.triangles.erase(std::remove_if(c.triangles.begin(), c.triangles.end(), flat),
+                      c.triangles.end());
+    if (c.triangles.empty())
+      throw DemError("a triangle wall whose every triangle has no area",
+                     "its corners are on one line; give triangles with an area");
+  }
   if (c.kind != Wall::Kind::triangles) {
     if (!(c.normal.norm() > 0))
       throw DemError("a wall's normal or axis must not be zero", "e.g. [0, 0, 1]");

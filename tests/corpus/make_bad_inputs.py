@@ -146,6 +146,18 @@ def entries():
         edited(SCENARIO, ["output", "checkpoint_interval_s"], -1))
     add("scenario", "coincident_bodies", "two bodies created at one centre",
         edited(SCENARIO, ["bodies"], SCENARIO["bodies"] * 2))
+    add("scenario", "polygon_on_a_line", "a polygon wall whose corners are on one line",
+        edited(SCENARIO, ["walls"], [{"type": "polygon", "vertices_m": [[0, 0, 0], [1, 0, 0], [2, 0, 0]]}]))
+    add("scenario", "polygon_bent", "a polygon wall that is not flat",
+        edited(SCENARIO, ["walls"], [{"type": "polygon",
+                                      "vertices_m": [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0.5]]}]))
+    add("scenario", "polygon_concave", "a polygon wall that is not convex",
+        edited(SCENARIO, ["walls"], [{"type": "polygon",
+                                      "vertices_m": [[-1, -1, 0], [1, -1, 0], [0, -0.5, 0], [1, 1, 0], [-1, 1, 0]]}]))
+    add("scenario", "mesh_without_area", "a mesh wall whose only triangle has no area",
+        edited(SCENARIO, ["walls"], [{"type": "mesh", "triangles_m": [[0, 0, 0, 1, 0, 0, 2, 0, 0]]}]))
+    add("scenario", "wall_ends_before_it_starts", "a wall whose end_s is before its start_s",
+        edited(SCENARIO, ["walls", 0, "end_s"], -1))
     add("scenario", "zero_radius", "a sphere of zero radius",
         edited(SCENARIO, ["bodies", 0, "spheres_m", 0, 3], 0))
     add("scenario", "short_vector", "a position with two components",
