@@ -169,7 +169,10 @@ TEST(SolverErrors, MoreWallsOrWallTrianglesThanContactKeysHoldAreRefused) {
       testdem::settings(1e-6));
   dem::Wall big;
   big.kind = dem::Wall::Kind::triangles;
-  big.triangles.resize((size_t(1) << 20) + 1);
+  // (Each with an area: a triangle without one is left out of a wall.)
+  const std::array<Eigen::Vector3d, 3> one = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0),
+                                              Eigen::Vector3d(0, 1, 0)};
+  big.triangles.resize((size_t(1) << 20) + 1, one);
   try {
     w.add_wall(big);
     FAIL() << "a wall of 2^20 + 1 triangles was accepted";
@@ -177,7 +180,7 @@ TEST(SolverErrors, MoreWallsOrWallTrianglesThanContactKeysHoldAreRefused) {
     EXPECT_EQ(std::string(e.what()), "a triangle wall has 1048577 triangles, more than 1048576");
     EXPECT_NE(e.hint().find("decimate"), std::string::npos);
   }
-  big.triangles.resize(size_t(1) << 20);
+  big.triangles.resize(size_t(1) << 20, one);
   EXPECT_EQ(w.add_wall(big), 0);  // exactly 2^20 fit
   dem::Wall plane;
   for (int k = 1; k < 4096; ++k) ASSERT_EQ(w.add_wall(plane), k);
@@ -187,4 +190,24 @@ TEST(SolverErrors, MoreWallsOrWallTrianglesThanContactKeysHoldAreRefused) {
   } catch (const dem::DemError& e) {
     EXPECT_EQ(std::string(e.what()), "more than 4096 walls");
   }
+}
+
+// A triangle whose corners are on one line has no face and no normal (Ericson's closest point
+// divides by its area): it is left out of a wall, and a wall of nothing else is refused.
+TEST(SolverErrors, ATriangleWithoutAreaIsLeftOutOfAWallAndAWallOfNothingElseIsRefused) {
+  dem::World w(
+      dem::ContactLaw::from_params(testdem::contact({{"normal", "linear"}, {"kn_N_m", 1e5}})),
+      testdem::settings(1e-6));
+  dem::Wall mesh;
+  mesh.kind = dem::Wall::Kind::triangles;
+  const std::array<Eigen::Vector3d, 3> flat = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0),
+                                               Eigen::Vector3d(2, 0, 0)},
+                                       face = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0),
+                                               Eigen::Vector3d(0, 1, 0)};
+  mesh.triangles = {flat, face, flat};
+  ASSERT_EQ(w.add_wall(mesh), 0);
+  ASSERT_EQ(w.walls()[0].triangles.size(), 1u);
+  EXPECT_EQ(w.walls()[0].triangles[0][2], face[2]);
+  mesh.triangles = {flat};
+  EXPECT_THROW(w.add_wall(mesh), dem::DemError);
 }
