@@ -122,7 +122,24 @@ ExperimentResult hopper(const clumplib::Library& lib, const Properties& props,
     for (size_t i = 0; i < t.size(); ++i)
       if (m0 - m[i] >= 0.2 * out && m0 - m[i] <= 0.8 * out) ts.push_back(t[i]), ms.push_back(m[i]);
     simulated += w.time_s() - t0;
-    const double rate = ts.size() >= 3 ? -line_fit(ts, ms).first : 0.0;
+    // Nothing flowed (an arch over the opening, or a sample too small for it): the rate is 0,
+    // not the slope of a constant (1e-31 kg/s, which then entered the Beverloo fit).
+    const bool flowed = out > 1e-3 * m0;
+    double rate = 0;
+    if (flowed && ts.size() >= 3) rate = -line_fit(ts, ms).first;
+    if (flowed && !(rate > 0)) {
+      // A flow too short or too stepwise for the steady part's line (a sample of a few clumps,
+      // falling one at a time: the 20-80 % part was one plateau, and its slope 0): its mean
+      // rate, what flowed over the samples from the first drop to the last (one sample at least).
+      size_t first = 0, last = 0;
+      for (size_t i = 0; i < t.size(); ++i)
+        if (m0 - m[i] > 1e-3 * m0) {
+          if (!first) first = i + 1;
+          if (i == 0 || m[i - 1] - m[i] > 1e-3 * m0) last = i + 1;
+        }
+      const double t_from = first > 1 ? t[first - 2] : 0.0;
+      rate = out / std::max(t[last - 1] - t_from, 0.02);
+    }
     char key[64];
     std::snprintf(key, sizeof key, "discharge_rate_%.2f_m_kg_s", opening_full);
     r.scalars.push_back({key, rate});
