@@ -487,6 +487,10 @@ Mesh load_mesh(const std::string& path, Unit unit) {
   if (ec || !fs::exists(st)) throw MeshError("file does not exist", "check the path");
   if (fs::is_directory(st))
     throw MeshError("is a directory, not a mesh file", "give .stl, .ply, .obj or .off files");
+  // A device, a pipe or a socket named like a scan has no size to bound the read by.
+  if (!fs::is_regular_file(st))
+    throw MeshError("is not a regular file (a device, a pipe or a socket)",
+                    "give a scan file saved on disk");
   std::string ext = fs::path(path).extension().string();
   if (!ext.empty()) ext = ext.substr(1);
   ext = lower(ext);

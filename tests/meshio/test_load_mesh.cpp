@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 
 #include "meshio/check_mesh.h"
@@ -190,6 +193,23 @@ TEST(LoadMesh, RefusesWhatItCannotUseWithAReason) {
   std::string huge = ply_header("binary_little_endian", "float", 12, false);
   huge.replace(huge.find("vertex 8"), 8, "vertex 4000000000");
   EXPECT_NE(reason("huge.ply", huge).find("claims"), std::string::npos);
+}
+
+// A device or a pipe named like a scan has no size to bound the read by (a pipe that no one
+// writes would block the read for ever): it is refused before it is opened.
+TEST(LoadMesh, ADeviceOrAPipeNamedLikeAScanIsRefusedBeforeItIsRead) {
+  testshapes::TempDir dir;
+  const std::string fifo = dir.file("pipe.stl"), device = dir.file("zero.ply");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::filesystem::create_symlink("/dev/zero", device);
+  for (const std::string& f : {fifo, device}) {
+    try {
+      meshio::load_mesh(f);
+      ADD_FAILURE() << f << " was read";
+    } catch (const meshio::MeshError& e) {
+      EXPECT_EQ(std::string(e.what()), "is not a regular file (a device, a pipe or a socket)");
+    }
+  }
 }
 
 // assimp reads a PLY header until a line that is end_header: glued to other bytes, end_header
