@@ -1,6 +1,7 @@
 #include "clumplib/library_io.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -282,6 +283,12 @@ void write_library(const std::string& path, const Library& lib) {
 }
 
 Library read_library(const std::string& path) {
+  // A pipe blocks the read and a device never ends it (/dev/zero): refused.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw LibraryError(path +
+                       ": is not a regular file (a device, a pipe or a socket) (give the library "
+                       "file that rockclump library build wrote)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw LibraryError(path + ": cannot be opened (check the path)");
   std::ostringstream s;

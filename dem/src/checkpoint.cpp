@@ -1,6 +1,7 @@
 #include "dem/checkpoint.h"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -111,6 +112,11 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
+  // A pipe blocks the read and a device never ends it: refused.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw DemError(path + ": is not a regular file (a device, a pipe or a socket)",
+                   "give a checkpoint that simulate wrote");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DemError(path + ": checkpoint cannot be opened", "check the path");
   std::ostringstream ss;

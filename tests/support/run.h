@@ -50,6 +50,7 @@ inline RunResult run_rockclump(const std::string& args) {
 struct RunLimits {
   long long file_size_bytes = -1;  // -1: no limit
   bool unprivileged = false;
+  unsigned seconds = 0;  // killed by SIGALRM (exit code 142) after this long; 0: no limit
 };
 
 // args are passed to the binary as they are (no shell).
@@ -74,6 +75,7 @@ inline RunResult run_rockclump_limited(const std::vector<std::string>& args,
       const gid_t nogroup = 65534;
       if (setgroups(1, &nogroup) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(126);
     }
+    if (limits.seconds > 0) alarm(limits.seconds);  // (kept across exec)
     std::vector<char*> argv{const_cast<char*>(ROCKCLUMP_EXE)};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);

@@ -3,8 +3,10 @@
 // inputs, and each gets exactly its recorded line `error: FILE: what (hint)`, exit code 2 and no
 // output. The page lists the same lines, so what a user reads is what the program says.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -161,4 +163,38 @@ TEST(BadInputs, TheMainJobOnAFolderThatIsNotThereHoldsNoScanOrHasTheWrongUnitWri
             std::string::npos)
       << cm.err;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// A pipe or a device named like an input: a pipe that no one writes blocked every reader for
+// ever, and /dev/zero behind a library's name was read without end. Each reader refuses them.
+TEST(BadInputs, APipeOrADeviceNamedLikeAnInputIsRefusedAndNothingWaitsOnIt) {
+  testshapes::TempDir d;
+  const std::string pipe = d.file("pipe.json"), zero = d.file("zero.json");
+  ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
+  std::filesystem::create_symlink("/dev/zero", zero);
+  const std::string lib = d.file("lib.json");
+  const auto built = testshapes::run_rockclump_limited(
+      {"library", "build", std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/rock_01_equant.stl",
+       "-n", "3", "-o", lib},
+      {});
+  ASSERT_EQ(built.exit_code, 0) << built.err;
+  testshapes::RunLimits limits;
+  limits.seconds = 60;
+  for (const std::string& f : {pipe, zero}) {
+    const std::vector<std::vector<std::string>> commands = {
+        {"simulate", f, "-o", d.file("out")},
+        {"library", "show", f},
+        {"experiment", "fill", "--library", lib, "--props", f},
+        {"calibrate", "--measured", f, "--library", lib, "-o", d.file("p.json")},
+    };
+    for (const auto& args : commands) {
+      SCOPED_TRACE(args[0] + " " + f);
+      const auto r = testshapes::run_rockclump_limited(args, limits);
+      EXPECT_EQ(r.exit_code, 2) << r.err;
+      EXPECT_NE(
+          r.err.find("error: " + f + ": is not a regular file (a device, a pipe or a socket)"),
+          std::string::npos)
+          << r.err;
+    }
+  }
 }

@@ -1,6 +1,7 @@
 #include "json_params.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -53,6 +54,11 @@ dem::Params json_to_params(const nlohmann::json& j, const std::string& where) {
 }
 
 nlohmann::json read_json_file(const std::string& path) {
+  // A pipe blocks the read and a device never ends it (/dev/zero): refused.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw dem::DemError(path + ": is not a regular file (a device, a pipe or a socket)",
+                        "give a JSON file saved on disk");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw dem::DemError(path + ": cannot be opened", "check the path");
   std::ostringstream s;
@@ -78,7 +84,10 @@ uint64_t fingerprint(const std::string& bytes, uint64_t h) {
 }
 
 uint64_t file_fingerprint(const std::string& path) {
-  // In chunks, so a large scan is not held in memory; an unreadable file reads as empty.
+  // In chunks, so a large scan is not held in memory; an unreadable file, or one that is not a
+  // regular file (a pipe would block, a device never end), reads as empty.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return fingerprint("");
   std::ifstream in(path, std::ios::binary);
   uint64_t h = fingerprint("");
   std::string chunk(1 << 16, '\0');
