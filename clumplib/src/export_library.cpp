@@ -217,6 +217,9 @@ std::vector<ExportedFile> export_library(const Library& lib, ExportTarget target
                                          const ExportOptions& options) {
   if (options.spheres < 1) throw ExportError("spheres per clump must be at least 1");
   if (options.pour_count < 1) throw ExportError("the example pour needs at least one clump");
+  if (options.pour_count > kMaxExamplePour)
+    throw ExportError("the example pour takes at most " + std::to_string(kMaxExamplePour) +
+                      " clumps");
   const auto ts = detail::export_templates(lib, options);
   switch (target) {
     case ExportTarget::liggghts:

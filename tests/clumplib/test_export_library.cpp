@@ -273,6 +273,11 @@ TEST(ExportLibrary, AMissingSphereCountNamesTheTemplate) {
         << e.what();
   }
   EXPECT_THROW(clumplib::parse_export_target("abaqus"), std::invalid_argument);
+  // An example pour of more than a million clumps is refused: PFC3D's names each clump on a line,
+  // and a pour of 1e9 ran until it was stopped.
+  opt.spheres = 4;
+  opt.pour_count = clumplib::kMaxExamplePour + 1;
+  EXPECT_THROW(clumplib::export_library(L, ExportTarget::pfc3d, opt), clumplib::ExportError);
 }
 
 namespace {

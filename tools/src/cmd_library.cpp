@@ -49,7 +49,10 @@ int export_library_command(const std::string& file, const std::string& target, i
   }
   if (n < 1)
     return print_error("-n", "must be at least 1", "one of the library's N"), kExitBadInput;
-  if (pour < 1) return print_error("--pour", "must be at least 1", ""), kExitBadInput;
+  if (pour < 1 || pour > clumplib::kMaxExamplePour)
+    return print_error("--pour", "must be 1 to " + std::to_string(clumplib::kMaxExamplePour),
+                       "the example pour is a start; a larger one is the engine's own input"),
+           kExitBadInput;
   opt.spheres = n;
   opt.pour_count = pour;
   clumplib::Library L;

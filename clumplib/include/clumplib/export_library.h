@@ -36,11 +36,15 @@ struct SourceMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
+// The most clumps an example pour takes: PFC3D's pour names each clump on a line of its own, so
+// a pour of 1e9 clumps would be a file of some 116 GB (1e6 made 116 MB; 1e9 ran until stopped).
+constexpr int kMaxExamplePour = 1000000;
+
 struct ExportOptions {
   int spheres = 10;  // which N of the library
   MassModelKind mass_model = MassModelKind::mesh;
   DeckContact contact;
-  int pour_count = 100;                      // clumps the example input pours
+  int pour_count = 100;                      // clumps the example input pours (1..kMaxExamplePour)
   std::map<std::string, SourceMesh> meshes;  // by template name; VTK only, optional
 };
 
