@@ -173,8 +173,10 @@ def entries():
         edited(PROPS, ["contact", "friction"], -0.5))
     add("properties", "damping_above_one", "a damping ratio of 2 (over-critical)",
         edited(PROPS, ["contact", "damping_ratio"], 2.0))
-    add("properties", "spring_too_soft", "a spring of 1 N/m, too soft to carry a clump's weight",
-        edited(PROPS, ["contact", "kn_N_m"], 1.0))
+    add("properties", "spring_too_soft", "springs of 1 N/m, too soft to carry a clump's weight",
+        edited(json.loads(edited(PROPS, ["contact", "kn_N_m"], 1.0)), ["contact", "ks_N_m"], 1.0))
+    add("properties", "shear_spring_unit_slip", "ks in N/m a million times below kn",
+        edited(PROPS, ["contact", "ks_N_m"], 0.62))
     add("properties", "hertz_without_modulus", "Hertz-Mindlin without Young's modulus",
         edited(PROPS, ["contact", "normal"], "hertz_mindlin"))
     add("properties", "spheres_not_in_library", "a clump size the library lacks",

@@ -86,6 +86,12 @@ TEST(ContactLaw, UnknownModelsAndMissingCoefficientsNameTheKey) {
   EXPECT_EQ(msg(testdem::contact(
                 {{"normal", "linear"}, {"kn_N_m", 5.0}, {"ks_N_m", 5.0}, {"friction", -0.1}})),
             "test: /contact/friction: friction must not be negative");
+  // A shear spring a thousand times off the normal one is a unit slip (a millinewton per metre
+  // beside kn left a tester of wall friction 0.85 reading 0.005).
+  EXPECT_EQ(msg(testdem::contact({{"normal", "linear"}, {"kn_N_m", 6.2e5}, {"ks_N_m", 1e-3}})),
+            "test: /contact/ks_N_m: ks_N_m is 1.6129e-09 times kn_N_m, beyond 1e-3 to 1e3");
+  EXPECT_EQ(msg(testdem::contact({{"normal", "linear"}, {"kn_N_m", 6.2e5}, {"ks_N_m", 6.2e4}})),
+            "accepted");
 }
 
 // One invariant over every registered sub-model: with no overlap history and the bodies moving

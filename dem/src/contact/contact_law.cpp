@@ -113,6 +113,18 @@ ContactLaw ContactLaw::from_params(const Params& contact) {
     offset += m->history_size;
     law.names_[s] = name;
   }
+  // Checked once: a linear shear spring a thousand times softer or stiffer than the normal one
+  // is a unit slip (ks = 1e-3 N/m beside kn = 6.2e5 left a sliding tester of wall friction 0.85
+  // at 0.005: the shear spring never built up its force); rock contacts have ks / kn of 0.5 to 1.
+  if (law.names_[0] == "linear" && law.names_[2] == "linear_history") {
+    const double ratio = law.coef_.values[2][0] / law.coef_.values[0][0];
+    if (!(ratio >= 1e-3 && ratio <= 1e3)) {
+      const Params& t = contact.is_dict("tangential") ? contact.dict("tangential") : contact;
+      throw DemError(t.where_of("ks_N_m") + ": ks_N_m is " + fmt_g(ratio) +
+                         " times kn_N_m, beyond 1e-3 to 1e3",
+                     "check the unit; the study used ks = kn");
+    }
+  }
   // Checked once: rolling resistance and dashpots act through the normal stiffness.
   if (law.names_[0] == "none" && law.names_[3] != "none")
     throw DemError(contact.where() + ": rolling resistance needs a normal model",
