@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <sstream>
 
+#include "clumplib/Library.h"
 #include "clumplib/library_io.h"
 #include "clumplib/sphere_sum_mass.h"
 #include "dem/dem_error.h"
@@ -169,9 +170,9 @@ BodySpec read_body(const Params& p) {
       throw DemError(p.where_of("mass_kg") + ": mass must be positive", "");
   } else {
     const double rho = p.number("density_kg_m3");
-    if (!(rho > 0))
-      throw DemError(p.where_of("density_kg_m3") + ": density must be positive",
-                     "rock is about 2600");
+    if (!(rho >= clumplib::kMinParticleDensity_kg_m3 && rho <= clumplib::kMaxParticleDensity_kg_m3))
+      throw DemError(p.where_of("density_kg_m3") + ": density must be 100 to 30000 kg/m3",
+                     "check the unit; rock is about 2600");
     b = sphere_body(spheres, rho);
   }
   b.position_m = vec3(p, "position_m", Eigen::Vector3d::Zero());
@@ -281,8 +282,11 @@ Scenario build_scenario(const Params& p) {
       // (Up to 2^53: a double holds every whole number below it.)
       is.seed = static_cast<uint64_t>(in->whole_number("seed", 1, 0, 9007199254740992LL));
       const double rho = in->number("particle_density_kg_m3", lib.particle_density_kg_m3);
-      if (!(rho > 0))
-        throw DemError(in->where_of("particle_density_kg_m3") + ": must be positive", "");
+      // (The library's own range: 1e9 kg/m3 was taken.)
+      if (!(rho >= clumplib::kMinParticleDensity_kg_m3 &&
+            rho <= clumplib::kMaxParticleDensity_kg_m3))
+        throw DemError(in->where_of("particle_density_kg_m3") + ": must be 100 to 30000 kg/m3",
+                       "check the unit; rock is about 2600");
       is.density_scale = rho / lib.particle_density_kg_m3;
       try {
         insert_clumps(*sc.world, lib, is);

@@ -158,6 +158,8 @@ def entries():
         edited(SCENARIO, ["walls"], [{"type": "mesh", "triangles_m": [[0, 0, 0, 1, 0, 0, 2, 0, 0]]}]))
     add("scenario", "wall_ends_before_it_starts", "a wall whose end_s is before its start_s",
         edited(SCENARIO, ["walls", 0, "end_s"], -1))
+    add("scenario", "density_absurd", "a body of 1e9 kg/m3 (a unit slip)",
+        edited(SCENARIO, ["bodies", 0, "density_kg_m3"], 1e9))
     add("scenario", "zero_radius", "a sphere of zero radius",
         edited(SCENARIO, ["bodies", 0, "spheres_m", 0, 3], 0))
     add("scenario", "short_vector", "a position with two components",
