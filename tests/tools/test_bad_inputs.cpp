@@ -111,6 +111,9 @@ TEST(BadInputs, ACommandLineThatDoesNotParseGetsOneErrorLineNamingTheCommand) {
       {"library build rock.stl -o lib.json -j -2",
        "error: rockclump library build: --jobs: Value -2 not in range 0 to 4096 (rockclump "
        "library build --help lists the options)\n"},
+      {"fit rock.stl --seed -5",  // (an unsigned seed accepted a negative one)
+       "error: rockclump fit: --seed: Value -5 not in range 0 to 9223372036854775807 (rockclump "
+       "fit --help lists the options)\n"},
       {"frobnicate",
        "error: rockclump: unknown command 'frobnicate' (rockclump --help lists the "
        "commands)\n"},

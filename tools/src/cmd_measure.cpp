@@ -2,6 +2,7 @@
 //   [--noise-pct X] [--noise-seed S] [--responses K1,K2,...] [--jobs J] -o MEASURED.json:
 // the virtual lab writes a measured-data file with a known truth (docs/calibration.md).
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 #include "cli_common.h"
@@ -36,9 +37,11 @@ Runner add_measure(CLI::App& app) {
   c->add_option("--props", a->props, "the true properties (docs/experiments.md)")->required();
   c->add_option("--particles", a->particles, "clumps per test (default 60; 0: full size)");
   c->add_option("--seeds", a->seeds, "repeats per test (default 3)");
-  c->add_option("--seed", a->seed, "first insertion seed (default 1001, apart from calibrate's)");
+  c->add_option("--seed", a->seed, "first insertion seed (default 1001, apart from calibrate's)")
+      ->check(CLI::Range(int64_t(0), std::numeric_limits<int64_t>::max()));
   c->add_option("--noise-pct", a->noise_pct, "measurement noise, % of each value (default 0)");
-  c->add_option("--noise-seed", a->noise_seed, "seed of the noise (default 1)");
+  c->add_option("--noise-seed", a->noise_seed, "seed of the noise (default 1)")
+      ->check(CLI::Range(int64_t(0), std::numeric_limits<int64_t>::max()));
   c->add_option("--responses", a->responses, "experiment.quantity keys (default: all but hopper)")
       ->delimiter(',');
   c->add_option("--jobs", a->jobs, "tests run side by side (default 2)");
