@@ -196,8 +196,7 @@ Library library_from_json(const std::string& text, const std::string& file) {
   top["material"].only({"particle_density_kg_m3"});
   lib.particle_density_kg_m3 = top["material"]["particle_density_kg_m3"].positive();
   // Rock is 1000 to 5000 kg/m3; beyond 100..30000 the unit is wrong (g/cm3, or g/m3).
-  if (lib.particle_density_kg_m3 < kMinParticleDensity_kg_m3 ||
-      lib.particle_density_kg_m3 > kMaxParticleDensity_kg_m3)
+  if (!particle_density_in_range(lib.particle_density_kg_m3))
     top["material"]["particle_density_kg_m3"].fail("must be 100 to 30000 kg/m3 (check the unit)");
   const Field fit = top["fit"];
   fit.only({"spheres", "init", "seed", "volume_rel_tol"});

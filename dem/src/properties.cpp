@@ -14,8 +14,7 @@ Properties read_properties(const Params& p) {
   if (!(out.particle_density_kg_m3 > 0) || !std::isfinite(out.particle_density_kg_m3))
     throw DemError(p.where_of("particle_density_kg_m3") + ": must be positive",
                    "the study measured 2610 kg/m3");
-  if (out.particle_density_kg_m3 < clumplib::kMinParticleDensity_kg_m3 ||
-      out.particle_density_kg_m3 > clumplib::kMaxParticleDensity_kg_m3)
+  if (!clumplib::particle_density_in_range(out.particle_density_kg_m3))
     throw DemError(p.where_of("particle_density_kg_m3") + ": must be 100 to 30000 kg/m3",
                    "check the unit (kg/m3); the study measured 2610");
   const std::string mm = p.text("mass_model");

@@ -170,7 +170,7 @@ BodySpec read_body(const Params& p) {
       throw DemError(p.where_of("mass_kg") + ": mass must be positive", "");
   } else {
     const double rho = p.number("density_kg_m3");
-    if (!(rho >= clumplib::kMinParticleDensity_kg_m3 && rho <= clumplib::kMaxParticleDensity_kg_m3))
+    if (!clumplib::particle_density_in_range(rho))
       throw DemError(p.where_of("density_kg_m3") + ": density must be 100 to 30000 kg/m3",
                      "check the unit; rock is about 2600");
     b = sphere_body(spheres, rho);
@@ -242,13 +242,11 @@ Scenario build_scenario(const Params& p) {
   sc.world = std::make_unique<World>(ContactLaw::from_params(p.dict("contact")), s);
   if (p.has("walls"))
     for (const Params* w : p.dicts("walls")) {
+      const Wall wall = read_wall(*w);  // (its errors name their key)
       try {
-        sc.world->add_wall(read_wall(*w));
+        sc.world->add_wall(wall);
       } catch (const DemError& e) {
-        // (read_wall's errors name their key already; the world's are named by the wall.)
-        const std::string what = e.what();
-        if (what.rfind(w->where(), 0) == 0) throw;
-        throw DemError(w->where() + ": " + what, e.hint());
+        throw DemError(w->where() + ": " + e.what(), e.hint());  // named by the wall
       }
     }
   if (p.has("bodies"))
@@ -283,8 +281,7 @@ Scenario build_scenario(const Params& p) {
       is.seed = static_cast<uint64_t>(in->whole_number("seed", 1, 0, 9007199254740992LL));
       const double rho = in->number("particle_density_kg_m3", lib.particle_density_kg_m3);
       // (The library's own range: 1e9 kg/m3 was taken.)
-      if (!(rho >= clumplib::kMinParticleDensity_kg_m3 &&
-            rho <= clumplib::kMaxParticleDensity_kg_m3))
+      if (!clumplib::particle_density_in_range(rho))
         throw DemError(in->where_of("particle_density_kg_m3") + ": must be 100 to 30000 kg/m3",
                        "check the unit; rock is about 2600");
       is.density_scale = rho / lib.particle_density_kg_m3;

@@ -253,25 +253,15 @@ Runner add_run(CLI::App& app) {
     // The output folder is made first (a folder that cannot be made is the first error); when a
     // check on the scans fails, what it made here is taken away again, so a refused run leaves
     // nothing behind.
-    fs::path made = out;  // the outermost folder this run makes (empty: none)
-    {
-      std::error_code none;
-      while (!made.empty() && !fs::exists(made, none) && made.has_parent_path() &&
-             !fs::exists(made.parent_path(), none))
-        made = made.parent_path();
-      if (fs::exists(made, none)) made.clear();
-    }
+    fs::path made;  // the outermost folder this run makes (empty: none)
     std::error_code ec;
+    // (A path whose existence cannot be told is not taken for one this run makes.)
+    for (fs::path p = out; !p.empty() && !fs::exists(p, ec) && !ec; p = p.parent_path()) made = p;
     fs::create_directories(out / ".stamps", ec);
     if (ec)
       return print_error(a->out, "cannot create the output folder: " + ec.message(),
                          "check permissions"),
              kExitBadInput;
-    auto refuse = [&]() {
-      std::error_code ignored;
-      if (!made.empty()) fs::remove_all(made, ignored);
-      return kExitBadInput;
-    };
     const Stamps stamps{out / ".stamps"};
     Sizes sizes = a->quick ? kQuick : kFull;
     if (particles->count()) sizes.lab_particles = a->particles;
@@ -324,7 +314,10 @@ Runner add_run(CLI::App& app) {
     }
     // Before anything is written: a wrong --unit (rocks a thousand times too large or small)
     // showed only at stage 5, as a container with no room for the first clump.
-    if (!scans_fit_the_measured_size(rows, unit, measured)) return refuse();
+    if (!scans_fit_the_measured_size(rows, unit, measured)) {
+      if (!made.empty()) fs::remove_all(made, ec);
+      return kExitBadInput;
+    }
     if (!inspected) {
       clumplib::atomic_write(inspect_json.string(), rows.dump(1) + "\n");
       stamps.mark("inspect", k1);
@@ -527,9 +520,7 @@ Runner add_run(CLI::App& app) {
     const std::string k7 = hex_digits(fingerprint(lab_key + file_key(cal_json) + " diagnose 3"));
     // The diagnosis calibrates the study's baseline on its four responses: data without one
     // of them (a lab that ran only some tests) get no diagnosis, and that is no failure.
-    std::string unmeasured;
-    for (const std::string& k : dem::baseline_fit_keys())
-      if (unmeasured.empty() && !measured.find(k)) unmeasured = k;
+    const std::string unmeasured = dem::unmeasured_baseline_key(measured);
     if (!unmeasured.empty()) {
       stage_line(7, "diagnose",
                  "skipped: the measured data have no " + unmeasured +

@@ -411,11 +411,10 @@ std::string diagnosis_section(const fs::path& out, const nlohmann::json& dg,
   std::ostringstream h;
   h << "<h2>Diagnosis: what the calibrated model gets wrong, and why</h2>\n";
   if (dg.is_null()) {
-    for (const std::string& k : dem::baseline_fit_keys())
-      if (!measured.find(k))
-        return h.str() + "<p class='notyet'>Not run: the measured data have no " + esc(k) +
-               ", and the diagnosis calibrates the study's model on bulk density, angle of "
-               "repose, bulk stiffness and wall friction.</p>\n";
+    if (const std::string k = dem::unmeasured_baseline_key(measured); !k.empty())
+      return h.str() + "<p class='notyet'>Not run: the measured data have no " + esc(k) +
+             ", and the diagnosis calibrates the study's model on bulk density, angle of "
+             "repose, bulk stiffness and wall friction.</p>\n";
     return h.str() + "<p class='notyet'>Not run, or it failed (see the run's output).</p>\n";
   }
   h << "<p>The study's model (linear contact, no rolling resistance, overlaps counted twice in "

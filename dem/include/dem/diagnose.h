@@ -103,6 +103,9 @@ struct DiagnoseOptions {
 // The baseline's calibration subset: bulk density, angle of repose, bulk stiffness and wall
 // friction (the study's four); the rest (the measured particle density among them) held out.
 std::vector<std::string> baseline_fit_keys();
+// The first of baseline_fit_keys() the measured data lack, or "" when they hold all four (a
+// diagnosis needs them all).
+std::string unmeasured_baseline_key(const MeasuredData& measured);
 
 // Inputs: library, measured data, options. Output: the diagnosis. Throws DemError when the
 // measured data lacks one of the baseline's calibration responses.

@@ -177,14 +177,19 @@ std::vector<std::string> baseline_fit_keys() {
           kWallTest};
 }
 
+std::string unmeasured_baseline_key(const MeasuredData& measured) {
+  for (const std::string& k : baseline_fit_keys())
+    if (!measured.find(k)) return k;
+  return "";
+}
+
 Diagnosis diagnose(const clumplib::Library& lib, const MeasuredData& d, const DiagnoseOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   Diagnosis out;
-  for (const std::string& k : baseline_fit_keys())
-    if (k != kDensity && !d.find(k))
-      throw DemError("the measured data has no " + k,
-                     "the baseline is calibrated on bulk density, angle of repose, bulk "
-                     "stiffness and wall friction");
+  if (const std::string k = unmeasured_baseline_key(d); !k.empty())
+    throw DemError("the measured data has no " + k,
+                   "the baseline is calibrated on bulk density, angle of repose, bulk "
+                   "stiffness and wall friction");
   auto say = [&](const std::string& s) {
     if (o.lab.progress) o.lab.progress(s);
   };

@@ -131,14 +131,14 @@ ExperimentResult hopper(const clumplib::Library& lib, const Properties& props,
       // A flow too short or too stepwise for the steady part's line (a sample of a few clumps,
       // falling one at a time: the 20-80 % part was one plateau, and its slope 0): its mean
       // rate, what flowed over the samples from the first drop to the last (one sample at least).
-      size_t first = 0, last = 0;
-      for (size_t i = 0; i < t.size(); ++i)
-        if (m0 - m[i] > 1e-3 * m0) {
-          if (!first) first = i + 1;
-          if (i == 0 || m[i - 1] - m[i] > 1e-3 * m0) last = i + 1;
-        }
-      const double t_from = first > 1 ? t[first - 2] : 0.0;
-      rate = out / std::max(t[last - 1] - t_from, 0.02);
+      size_t first = t.size(), last = 0;
+      for (size_t i = 0; i < t.size(); ++i) {
+        if (m0 - m[i] <= 1e-3 * m0) continue;
+        first = std::min(first, i);
+        if ((i ? m[i - 1] : m0) - m[i] > 1e-3 * m0) last = i;
+      }
+      const double t_from = first > 0 ? t[first - 1] : 0.0;
+      rate = out / std::max(t[last] - t_from, 0.02);
     }
     char key[64];
     std::snprintf(key, sizeof key, "discharge_rate_%.2f_m_kg_s", opening_full);
