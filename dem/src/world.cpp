@@ -493,9 +493,12 @@ void World::rebuild_neighbours() {
   const bool spatial = static_cast<size_t>(slots) >= settings_.spatial_min_spheres &&
                        pairs_.size() >= 2 * static_cast<size_t>(slots);
   spatial_slots_ = spatial;
-  // The bodies kept in the slots' order (each where its first sphere is), or in index order.
+  // The bodies kept in the cells' order (each where its first sphere is), or in index order.
+  // In space's order a run of bodies is a region, so a thread's range of them meets few pairs
+  // that reach into another's, and a pair's two spheres are near each other in memory.
   std::vector<int> new_to_old;
-  if (spatial && settings_.bodies_in_space_order) {
+  if (settings_.bodies_in_space_order &&
+      (spatial || static_cast<size_t>(slots) >= settings_.space_order_min_spheres)) {
     std::vector<char> placed(bodies_.size(), 0);
     for (int c = 0; c < slots; ++c) {
       const int b = sphere_body_[order[c]];

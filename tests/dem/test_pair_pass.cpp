@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 
 #include "dem/dem_error.h"
 #include "dem_support.h"
@@ -63,40 +65,79 @@ void expect_identical(const dem::World& a, const dem::World& b) {
 
 }  // namespace
 
+// The bodies kept in space's order only once the pile is dense (as added while it falls), or at
+// every rebuild (as large worlds keep them): each way on one thread and on two.
+constexpr size_t kSpaceOrderWays[] = {std::numeric_limits<size_t>::max(), 0};
+
 TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
-  dem::WorldSettings s = testdem::settings(2e-5);
-  s.parallel_min_pairs = 0;    // threads on every pair pass when there are threads
-  s.parallel_min_spheres = 0;  // and on every rebuild's search for pairs
-  s.spatial_min_spheres = 0;   // and the slots in space's order once the pile is dense
-  dem::World one(dem::ContactLaw::from_params(law()), s),
-      two(dem::ContactLaw::from_params(law()), s);
-  build(one);
-  build(two);
-  {
-    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-    one.run_until(0.15);
+  for (const size_t space_order : kSpaceOrderWays) {
+    SCOPED_TRACE(space_order);
+    dem::WorldSettings s = testdem::settings(2e-5);
+    s.parallel_min_pairs = 0;    // threads on every pair pass when there are threads
+    s.parallel_min_spheres = 0;  // and on every rebuild's search for pairs
+    s.spatial_min_spheres = 0;   // and the slots in space's order once the pile is dense
+    s.space_order_min_spheres = space_order;
+    dem::World one(dem::ContactLaw::from_params(law()), s),
+        two(dem::ContactLaw::from_params(law()), s);
+    build(one, true);
+    build(two, true);
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one.run_until(0.15);
+    }
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+      two.run_until(0.15);
+    }
+    EXPECT_GT(one.contact_count(), one.bodies().size());  // a settled pile, not a free fall
+    expect_identical(one, two);
   }
-  {
-    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-    two.run_until(0.15);
-  }
-  EXPECT_GT(one.contact_count(), one.bodies().size());  // a settled pile, not a free fall
-  expect_identical(one, two);
 }
 
 TEST(PairPass, AWorldResumedFromItsStateContinuesBitForBit) {
+  for (const size_t space_order : kSpaceOrderWays) {
+    SCOPED_TRACE(space_order);
+    dem::WorldSettings s = testdem::settings(2e-5);
+    s.spatial_min_spheres = 0;
+    s.space_order_min_spheres = space_order;
+    dem::World whole(dem::ContactLaw::from_params(law()), s);
+    build(whole, true);     // kept in space's order, not as added: the resumed world must find it
+    whole.run_until(0.02);  // still falling: sparse
+    const dem::World::State sparse = whole.save_state();
+    whole.run_until(0.05);
+    const dem::World::State saved = whole.save_state();
+    whole.run_until(0.15);
+    for (const dem::World::State* from : {&sparse, &saved}) {
+      dem::World resumed(dem::ContactLaw::from_params(law()), s);
+      build(resumed, true);
+      resumed.load_state(*from);
+      resumed.run_until(0.15);
+      expect_identical(whole, resumed);
+    }
+  }
+}
+
+// A falling pile kept in space's order at every rebuild against kept as added: the same forces
+// summed in another order, so the bodies agree to rounding (a force given to the wrong body, or
+// a pair lost in the reordering, would move one by millimetres), over the fall and the first
+// impacts on the floor and on each other.
+TEST(PairPass, KeepingASparsePileInSpaceOrderChangesOnlyTheRounding) {
   dem::WorldSettings s = testdem::settings(2e-5);
-  s.spatial_min_spheres = 0;
-  dem::World whole(dem::ContactLaw::from_params(law()), s);
-  build(whole, true);  // kept in space's order, not as added: the resumed world must find it
-  whole.run_until(0.05);
-  const dem::World::State saved = whole.save_state();
-  whole.run_until(0.15);
-  dem::World resumed(dem::ContactLaw::from_params(law()), s);
-  build(resumed, true);
-  resumed.load_state(saved);
-  resumed.run_until(0.15);
-  expect_identical(whole, resumed);
+  s.space_order_min_spheres = 0;
+  dem::World moved(dem::ContactLaw::from_params(law()), s);
+  s.bodies_in_space_order = false;
+  dem::World kept(dem::ContactLaw::from_params(law()), s);
+  build(moved, true);
+  build(kept, true);
+  moved.run_until(0.045);
+  kept.run_until(0.045);
+  EXPECT_GT(moved.contact_count(), 20u);
+  EXPECT_EQ(moved.contact_count(), kept.contact_count());
+  ASSERT_EQ(moved.sphere_count(), kept.sphere_count());
+  double worst_m = 0;
+  for (size_t k = 0; k < moved.sphere_count(); ++k)
+    worst_m = std::max(worst_m, (moved.sphere_position(k) - kept.sphere_position(k)).norm());
+  EXPECT_LT(worst_m, 1e-9);
 }
 
 // A state whose framing is whole but whose content does not fit the world (a checkpoint with a
@@ -131,8 +172,10 @@ TEST(PairPass, AStateThatDoesNotFitTheWorldIsRefusedBeforeItIsLoaded) {
 TEST(PairPass, KeepingTheBodiesInSpaceOrderChangesNoResultBitForBit) {
   // The bodies kept cell by cell (their spheres with them) against kept as added: the same sums
   // in the same order, so the same bits; and the bodies are still found by their index.
+  // (While the pile is sparse the bodies are kept as added in both: see the test above.)
   dem::WorldSettings s = testdem::settings(2e-5);
   s.spatial_min_spheres = 0;
+  s.space_order_min_spheres = std::numeric_limits<size_t>::max();
   dem::World moved(dem::ContactLaw::from_params(law()), s);
   s.bodies_in_space_order = false;
   dem::World kept(dem::ContactLaw::from_params(law()), s);

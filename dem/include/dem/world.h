@@ -102,6 +102,12 @@ struct WorldSettings {
   // With the slots in space's order, keep the bodies so too (the passes over the bodies then
   // walk the slots forward); the result is the same either way, bit for bit.
   bool bodies_in_space_order = true;
+  // From this many spheres (with bodies_in_space_order) the bodies are kept in space's order at
+  // every rebuild, sparse or dense: a pour added in random order otherwise has four pairs in ten
+  // reaching from one thread's range of bodies into the other's. While the slots keep the
+  // spheres' own order, the pairs then come in another order, and the result differs in the last
+  // bits from the bodies kept as added (either is the same on any thread count).
+  size_t space_order_min_spheres = 4096;
   // Static walls are checked only against the spheres listed near them at the last rebuild;
   // false checks every sphere each step, as a moving wall is (the reference the lists are tested
   // against). The same contacts either way; the same result bit for bit while the slots keep the
