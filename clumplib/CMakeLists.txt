@@ -4,6 +4,7 @@ add_library(clumplib STATIC
   src/Clump.cpp
   src/sphere_sum_mass.cpp
   src/atomic_write.cpp
+  src/is_special_file.cpp
   src/Library.cpp
   src/library_io.cpp
   src/centred_body.cpp

@@ -81,6 +81,7 @@ set_source_files_properties(shapefit/surface_objective_baseline.cpp PROPERTIES C
 rockclump_test(test_clumplib
   clumplib/test_sphere_sum_mass.cpp
   clumplib/test_atomic_write.cpp
+  clumplib/test_is_special_file.cpp
   clumplib/test_library_io.cpp
   clumplib/test_centred_body.cpp
   clumplib/test_point_masses.cpp

@@ -1,13 +1,13 @@
 #include "clumplib/library_io.h"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "clumplib/atomic_write.h"
+#include "clumplib/is_special_file.h"
 
 namespace clumplib {
 namespace {
@@ -197,7 +197,8 @@ Library library_from_json(const std::string& text, const std::string& file) {
   lib.particle_density_kg_m3 = top["material"]["particle_density_kg_m3"].positive();
   // Rock is 1000 to 5000 kg/m3; beyond 100..30000 the unit is wrong (g/cm3, or g/m3).
   if (!particle_density_in_range(lib.particle_density_kg_m3))
-    top["material"]["particle_density_kg_m3"].fail("must be 100 to 30000 kg/m3 (check the unit)");
+    top["material"]["particle_density_kg_m3"].fail("must be " + std::string(kParticleDensityRange) +
+                                                   " (check the unit)");
   const Field fit = top["fit"];
   fit.only({"spheres", "init", "seed", "volume_rel_tol"});
   for (size_t i = 0; i < fit["spheres"].size(); ++i)
@@ -282,9 +283,7 @@ void write_library(const std::string& path, const Library& lib) {
 }
 
 Library read_library(const std::string& path) {
-  // A pipe blocks the read and a device never ends it (/dev/zero): refused.
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+  if (is_special_file(path))
     throw LibraryError(path +
                        ": is not a regular file (a device, a pipe or a socket) (give the library "
                        "file that rockclump library build wrote)");

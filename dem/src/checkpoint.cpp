@@ -1,11 +1,11 @@
 #include "dem/checkpoint.h"
 
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "clumplib/atomic_write.h"
+#include "clumplib/is_special_file.h"
 #include "dem/dem_error.h"
 
 namespace dem {
@@ -112,9 +112,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
-  // A pipe blocks the read and a device never ends it: refused.
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+  if (clumplib::is_special_file(path))
     throw DemError(path + ": is not a regular file (a device, a pipe or a socket)",
                    "give a checkpoint that simulate wrote");
   std::ifstream in(path, std::ios::binary);

@@ -15,7 +15,8 @@ Properties read_properties(const Params& p) {
     throw DemError(p.where_of("particle_density_kg_m3") + ": must be positive",
                    "the study measured 2610 kg/m3");
   if (!clumplib::particle_density_in_range(out.particle_density_kg_m3))
-    throw DemError(p.where_of("particle_density_kg_m3") + ": must be 100 to 30000 kg/m3",
+    throw DemError(p.where_of("particle_density_kg_m3") + ": must be " +
+                       std::string(clumplib::kParticleDensityRange),
                    "check the unit (kg/m3); the study measured 2610");
   const std::string mm = p.text("mass_model");
   try {

@@ -171,7 +171,8 @@ BodySpec read_body(const Params& p) {
   } else {
     const double rho = p.number("density_kg_m3");
     if (!clumplib::particle_density_in_range(rho))
-      throw DemError(p.where_of("density_kg_m3") + ": density must be 100 to 30000 kg/m3",
+      throw DemError(p.where_of("density_kg_m3") + ": density must be " +
+                         std::string(clumplib::kParticleDensityRange),
                      "check the unit; rock is about 2600");
     b = sphere_body(spheres, rho);
   }
@@ -282,7 +283,8 @@ Scenario build_scenario(const Params& p) {
       const double rho = in->number("particle_density_kg_m3", lib.particle_density_kg_m3);
       // (The library's own range: 1e9 kg/m3 was taken.)
       if (!clumplib::particle_density_in_range(rho))
-        throw DemError(in->where_of("particle_density_kg_m3") + ": must be 100 to 30000 kg/m3",
+        throw DemError(in->where_of("particle_density_kg_m3") + ": must be " +
+                           std::string(clumplib::kParticleDensityRange),
                        "check the unit; rock is about 2600");
       is.density_scale = rho / lib.particle_density_kg_m3;
       try {

@@ -96,7 +96,8 @@ inline bool run_gnuplot(const std::filesystem::path& folder, const std::string& 
 // A particle density a library file can hold (clumplib's range); prints the error line when not.
 inline bool particle_density_ok(double rho_kg_m3) {
   if (clumplib::particle_density_in_range(rho_kg_m3)) return true;
-  print_error("--density", "must be 100 to 30000 kg/m3", "check the unit; rock is about 2600");
+  print_error("--density", "must be " + std::string(clumplib::kParticleDensityRange),
+              "check the unit; rock is about 2600");
   return false;
 }
 

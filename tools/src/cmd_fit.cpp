@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <iostream>
-#include <limits>
 #include <memory>
 
 #include "cli_common.h"
@@ -41,8 +40,7 @@ Runner add_fit(CLI::App& app) {
   auto* tol = sub->add_option("--tolerance", a->tolerance,
                               "add spheres until missing + excess volume < PCT");
   n->excludes(tol);
-  sub->add_option("--seed", a->seed, "seed of the random start (default 1)")
-      ->check(CLI::Range(int64_t(0), std::numeric_limits<int64_t>::max()));
+  sub->add_option("--seed", a->seed, "seed of the random start (default 1)")->check(seed_range());
   sub->add_option("--init", a->init,
                   "start: random (the study's generator) or distance (distance transform)");
   sub->add_option("--density", a->density, "particle density, kg/m3 (default 2610, the study's)");

@@ -1,7 +1,6 @@
 // rockclump make-rocks -o DIR [--seed S] [--count N]: the embedded default data set.
 #include <filesystem>
 #include <iostream>
-#include <limits>
 #include <memory>
 
 #include "cli_common.h"
@@ -22,8 +21,7 @@ Runner add_make_rocks(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "make-rocks", "Write the seeded default rock set (STL, mm) to the study's Table 1");
   sub->add_option("-o,--out", a->out, "output folder")->required();
-  sub->add_option("--seed", a->seed, "generator seed (default 2014)")
-      ->check(CLI::Range(int64_t(0), std::numeric_limits<int64_t>::max()));
+  sub->add_option("--seed", a->seed, "generator seed (default 2014)")->check(seed_range());
   sub->add_option("--count", a->count, "number of rocks (default 50, as in the study)")
       ->check(CLI::Range(1, 100000));
   return [a]() {

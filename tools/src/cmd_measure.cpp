@@ -2,7 +2,6 @@
 //   [--noise-pct X] [--noise-seed S] [--responses K1,K2,...] [--jobs J] -o MEASURED.json:
 // the virtual lab writes a measured-data file with a known truth (docs/calibration.md).
 #include <cstdio>
-#include <limits>
 #include <memory>
 
 #include "cli_common.h"
@@ -38,10 +37,10 @@ Runner add_measure(CLI::App& app) {
   c->add_option("--particles", a->particles, "clumps per test (default 60; 0: full size)");
   c->add_option("--seeds", a->seeds, "repeats per test (default 3)");
   c->add_option("--seed", a->seed, "first insertion seed (default 1001, apart from calibrate's)")
-      ->check(CLI::Range(int64_t(0), std::numeric_limits<int64_t>::max()));
+      ->check(seed_range());
   c->add_option("--noise-pct", a->noise_pct, "measurement noise, % of each value (default 0)");
   c->add_option("--noise-seed", a->noise_seed, "seed of the noise (default 1)")
-      ->check(CLI::Range(int64_t(0), std::numeric_limits<int64_t>::max()));
+      ->check(seed_range());
   c->add_option("--responses", a->responses, "experiment.quantity keys (default: all but hopper)")
       ->delimiter(',');
   c->add_option("--jobs", a->jobs, "tests run side by side (default 2)");

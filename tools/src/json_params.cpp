@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "clumplib/is_special_file.h"
 #include "dem/dem_error.h"
 
 namespace rockclump_cli {
@@ -54,9 +55,7 @@ dem::Params json_to_params(const nlohmann::json& j, const std::string& where) {
 }
 
 nlohmann::json read_json_file(const std::string& path) {
-  // A pipe blocks the read and a device never ends it (/dev/zero): refused.
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+  if (clumplib::is_special_file(path))
     throw dem::DemError(path + ": is not a regular file (a device, a pipe or a socket)",
                         "give a JSON file saved on disk");
   std::ifstream in(path, std::ios::binary);

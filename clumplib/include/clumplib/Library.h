@@ -14,6 +14,8 @@ constexpr int kLibraryVersion = 1;
 // A particle density outside 100..30000 kg/m3 (pumice to osmium's 22590) is a unit's mistake
 // (g/cm3, say): the library file refuses it, and so does every command that writes one.
 constexpr double kMinParticleDensity_kg_m3 = 100, kMaxParticleDensity_kg_m3 = 30000;
+// The range in words, for the messages that refuse a density outside it.
+constexpr const char* kParticleDensityRange = "100 to 30000 kg/m3";
 // Inputs: a particle density (kg/m3). Output: whether it is in that range (false for NaN).
 constexpr bool particle_density_in_range(double rho_kg_m3) {
   return rho_kg_m3 >= kMinParticleDensity_kg_m3 && rho_kg_m3 <= kMaxParticleDensity_kg_m3;
