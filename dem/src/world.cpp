@@ -1,6 +1,8 @@
 #include "dem/world.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -11,11 +13,33 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
 
 #include "dem/dem_error.h"
 
 namespace dem {
+
 namespace {
+// Runs f(r) for r in [0, n), one task each, and task r on the thread of arena index r when that
+// thread is free to take it: each step's passes then find in a core's cache what the same core
+// wrote in the step before (the ranges are the same from step to step).
+template <class F>
+void on_own_threads(int n, F&& f) {
+  std::array<std::atomic<bool>, 64> taken{};
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, n, 1),
+      [&](const tbb::blocked_range<int>& rr) {
+        for (int t = rr.begin(); t < rr.end(); ++t) {
+          const int me = tbb::this_task_arena::current_thread_index();
+          int r = -1;
+          if (me >= 0 && me < n && !taken[me].exchange(true)) r = me;
+          for (int k = 0; r < 0 && k < n; ++k)
+            if (!taken[k].exchange(true)) r = k;
+          f(r);
+        }
+      },
+      tbb::simple_partitioner());
+}
 
 // Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
 // feature: 0 inside the face, 1 on an edge, 2 at a vertex.
@@ -711,15 +735,21 @@ void World::compute_forces(double kick_s, bool bodies_loaded, bool defer_close) 
     slot_torque_.assign(kin_.size(), Eigen::Vector3d::Zero());
   }
   pair_elastic_J_ = 0;
-  if (threads_allowed() > 1 && pairs_.size() >= settings_.parallel_min_pairs)
-    pair_pass_threaded();
-  else
-    pair_pass_serial();
+  // The wall contacts first (their forces wait in wall_adds_), so that a range of the threaded
+  // pair pass holds every sum of its accumulators when its pairs are done.
   add_wall_contacts();
+  bool ahead = false;
+  if (threads_allowed() > 1 && pairs_.size() >= settings_.parallel_min_pairs) {
+    ahead = pair_pass_threaded(defer_close && threaded_bodies() ? kick_s : 0);
+  } else {
+    pair_pass_serial();
+    add_wall_forces(0, static_cast<int>(kin_.size()));
+  }
   for (const auto& [wi, d] : hand_moves_) work_in_J_ -= 0.5 * walls_[wi].force_N.dot(d);
   hand_moves_.clear();
   // The pair forces into the bodies, and in the same pass the step's closing half kick (each
   // body on its own: on threads for many); or, deferred, in the pass that starts the next step.
+  if (ahead) return;  // (closed, and the next step's pass made)
   if (defer_close) {
     close_pending_ = true;
     return;
@@ -801,7 +831,7 @@ inline bool World::update_touching(size_t n, int H) {
   return t;
 }
 
-size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
+size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching, bool cross_done) {
   // Branch-free: in a dense bed touching and not alternate unpredictably.
   const int H = law_.history_size();
   size_t count = 0, n = n0;
@@ -817,12 +847,12 @@ size_t World::touching_pairs(size_t n0, size_t n1, size_t* touching) {
         __builtin_prefetch(&pos_[q.j]);
       }
       touching[count] = n;
-      count += update_touching(n, H);
+      count += cross_done && pairs_[n].cross ? pairs_[n].touching : update_touching(n, H);
     }
   }
   for (; n < n1; ++n) {
     touching[count] = n;
-    count += update_touching(n, H);
+    count += cross_done && pairs_[n].cross ? pairs_[n].touching : update_touching(n, H);
   }
   return count;
 }
@@ -899,26 +929,79 @@ void World::pair_pass_serial() {
 }
 
 void World::partition_pairs(int threads) {
-  // Ranges of accumulators, each with about as many pairs, cut where the pairs' first
-  // accumulator changes (the list is sorted by it, and a body's slots are consecutive).
+  // Ranges of accumulators cut where the pairs' first accumulator changes (the list is sorted by
+  // it, and a body's slots are consecutive), each with about as much of a step's work: its pairs,
+  // a touching one weighing more, and the passes over its bodies, which take the same cuts.
   ranges_.assign(threads, PairRange{});
   cross_.clear();
+  for (Pair& p : pairs_) p.cross = false;
   auto first = [&](size_t n) {
     const Pair& p = pairs_[n];
     return std::min(slot_const_[p.a].kin, slot_const_[p.b].kin);
   };
-  size_t n = 0;
-  for (int r = 0; r < threads; ++r) {
-    PairRange& R = ranges_[r];
-    R.begin = n;
-    R.acc_begin = r == 0 ? 0 : (n < pairs_.size() ? first(n) : static_cast<int>(kin_.size()));
-    n = std::max(n, pairs_.size() * (r + 1) / threads);
-    while (n > R.begin && n < pairs_.size() && first(n) == first(n - 1)) ++n;
-    if (r == threads - 1) n = pairs_.size();
-    R.end = n;
+  const double per_acc = kCutAccumulatorWeight, per_touch = kCutTouchingWeight;
+  const int K = static_cast<int>(kin_.size());
+  // The rate of each old range (busy seconds per unit of modelled cost), smoothed.
+  if (static_cast<int>(range_busy_s_.size()) == threads && range_steps_ > 0) {
+    if (static_cast<int>(range_rate_.size()) != threads) range_rate_.assign(threads, 0);
+    double mean = 0;
+    for (int q = 0; q < threads; ++q) mean += range_busy_s_[q] / std::max(1e-30, range_model_[q]);
+    mean /= threads;
+    for (int q = 0; q < threads; ++q) {
+      const double rate = range_busy_s_[q] / std::max(1e-30, range_model_[q]) / mean;
+      range_rate_[q] = range_rate_[q] > 0 ? 0.5 * (range_rate_[q] + rate) : rate;
+    }
+  } else {
+    range_rate_.assign(threads, 1.0);
+    range_acc_begin_.assign(threads, 0);
   }
-  for (int r = 0; r < threads; ++r)
-    ranges_[r].acc_end = r + 1 < threads ? ranges_[r + 1].acc_begin : static_cast<int>(kin_.size());
+  std::vector<double> acc_cost(K, per_acc);
+  {
+    size_t m = 0;
+    for (int k = 0; k < K; ++k)
+      for (; m < pairs_.size() && first(m) == k; ++m)
+        acc_cost[k] += 1 + per_touch * pairs_[m].touching;
+    int q = 0;
+    for (int k = 0; k < K; ++k) {
+      while (q + 1 < threads && k >= range_acc_begin_[q + 1]) ++q;
+      acc_cost[k] *= range_rate_[q];
+    }
+  }
+  double total = 0;
+  for (double c : acc_cost) total += c;
+  double done = 0;
+  size_t n = 0;
+  int r = 0;
+  ranges_[0].begin = 0, ranges_[0].acc_begin = 0;
+  auto body_of = [&](int k) { return spatial_slots_ ? sphere_body_[slot_sphere_[k]] : k; };
+  for (int k = 0; k < K; ++k) {
+    // (A range begins where a body does, so that each body's slots are in one range.)
+    while (r + 1 < threads && done >= total * (r + 1) / threads &&
+           (k == 0 || body_of(k) != body_of(k - 1))) {
+      ranges_[r].end = n;
+      ++r;
+      ranges_[r].begin = n, ranges_[r].acc_begin = k;
+    }
+    done += acc_cost[k];
+    while (n < pairs_.size() && first(n) == k) ++n;  // (k's pairs, counted in its cost)
+  }
+  while (r + 1 < threads) {
+    ranges_[r].end = n;
+    ++r;
+    ranges_[r].begin = n, ranges_[r].acc_begin = K;
+  }
+  ranges_[r].end = pairs_.size();
+  for (int q = 0; q < threads; ++q)
+    ranges_[q].acc_end = q + 1 < threads ? ranges_[q + 1].acc_begin : K;
+  range_acc_begin_.resize(threads);
+  range_model_.assign(threads, 0);
+  for (int q = 0; q < threads; ++q) {
+    range_acc_begin_[q] = ranges_[q].acc_begin;
+    for (int k = ranges_[q].acc_begin; k < ranges_[q].acc_end; ++k)
+      range_model_[q] += acc_cost[k] / range_rate_[q];
+  }
+  range_busy_s_.assign(threads, 0);
+  range_steps_ = 0;
   // A pair whose second accumulator is in a later range is computed before the ranges run; its
   // result is added by its own range (first accumulator) and by the later one.
   for (int r = 0; r < threads; ++r)
@@ -928,14 +1011,29 @@ void World::partition_pairs(int threads) {
       if (second < ranges_[r].acc_end) continue;
       int q = r + 1;
       while (second >= ranges_[q].acc_end) ++q;
+      pairs_[m].cross = true;
       ranges_[r].own_cross.push_back(cross_.size());
       ranges_[q].incoming.push_back(cross_.size());
       cross_.push_back(m);
     }
   ranges_threads_ = threads;
+  // Each body's slots in the range its first body cut puts it in: then a range may close and
+  // drift its bodies on its own (pair_pass_threaded).
+  std::array<size_t, 65> cut;
+  body_cuts(threads, cut);
+  ranges_hold_bodies_ = true;
+  for (int q = 0; q < threads && ranges_hold_bodies_; ++q)
+    for (size_t i = cut[q]; i < cut[q + 1] && ranges_hold_bodies_; ++i) {
+      const Body& b = bodies_[i];
+      for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k) {
+        const int acc = spatial_slots_ ? sphere_slot_[k] : static_cast<int>(i);
+        if (acc >= 0 && (acc < ranges_[q].acc_begin || acc >= ranges_[q].acc_end))
+          ranges_hold_bodies_ = false;
+      }
+    }
 }
 
-void World::pair_pass_threaded() {
+bool World::pair_pass_threaded(double kick_s) {
   // The serial pass's additions, in its order, on threads: every accumulator gets its pairs'
   // results in pair order. The list is cut into ranges of accumulators; a range adds what its
   // pairs give its own accumulators, first the results of the earlier ranges' pairs that reach
@@ -954,48 +1052,89 @@ void World::pair_pass_threaded() {
   const bool energy = energy_step();
   if (energy) pair_energy_.resize(pairs_.size());
   std::vector<size_t> counts(threads, 0);
+  const bool fuse = kick_s > 0 && ranges_hold_bodies_ && !energy;
+  std::array<double, 64> busy_s{};
+  std::array<size_t, 65> cut;
+  std::array<AheadPass, 64> parts;
+  if (fuse) body_cuts(threads, cut);
   auto add = [&](const Pair& p, const PairForce& f, bool side_a, bool side_b) {
     const int ia = slot_const_[p.a].kin, ib = slot_const_[p.b].kin;
     if (side_a) slot_force_[ia] += f.force, slot_torque_[ia] += f.torque_i;
     if (side_b) slot_force_[ib] -= f.force, slot_torque_[ib] -= f.torque_j;
   };
-  tbb::parallel_for(
-      tbb::blocked_range<int>(0, threads, 1),
-      [&](const tbb::blocked_range<int>& rr) {
-        for (int r = rr.begin(); r < rr.end(); ++r) {
-          const PairRange& R = ranges_[r];
-          for (const size_t c : R.incoming) {  // this range's accumulator is the second
-            const PairForce& f = cross_force_[c];
-            if (!f.active) continue;
-            const Pair& p = pairs_[cross_[c]];
-            const bool a_second = slot_const_[p.a].kin >= R.acc_begin;
-            add(p, f, a_second, !a_second);
-          }
-          PairForce f;
-          size_t touching[kPairChunk], next = 0, count = 0;
-          for (size_t n0 = R.begin; n0 < R.end; n0 += kPairChunk) {
-            const size_t k = touching_pairs(n0, std::min(n0 + kPairChunk, R.end), touching);
-            for (size_t c = 0; c < k; ++c) {
-              const size_t n = touching[c];
-              const Pair& p = pairs_[n];
-              while (next < R.own_cross.size() && cross_[R.own_cross[next]] < n) ++next;
-              const bool cross = next < R.own_cross.size() && cross_[R.own_cross[next]] == n;
-              const PairForce& g = cross ? cross_force_[R.own_cross[next]] : f;
-              if (!cross) pair_contact(n, f);
-              const bool a_first = slot_const_[p.a].kin < R.acc_end;
-              add(p, g, a_first || !cross, !a_first || !cross);
-              if (energy) pair_energy_[n] = g.elastic_J;
-              ++count;
-            }
-          }
-          counts[r] = count;
+  on_own_threads(threads, [&](int r) {
+    // (The range's busy time, however the task ends.)
+    struct Busy {
+      std::chrono::steady_clock::time_point t0;
+      double& out;
+      ~Busy() {
+        out = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+    } busy{std::chrono::steady_clock::now(), busy_s[r]};
+    {
+      const PairRange& R = ranges_[r];
+      for (const size_t c : R.incoming) {  // this range's accumulator is the second
+        const PairForce& f = cross_force_[c];
+        if (!f.active) continue;
+        const Pair& p = pairs_[cross_[c]];
+        const bool a_second = slot_const_[p.a].kin >= R.acc_begin;
+        add(p, f, a_second, !a_second);
+      }
+      PairForce f;
+      size_t touching[kPairChunk], next = 0, count = 0;
+      for (size_t n0 = R.begin; n0 < R.end; n0 += kPairChunk) {
+        const size_t k = touching_pairs(n0, std::min(n0 + kPairChunk, R.end), touching, true);
+        for (size_t c = 0; c < k; ++c) {
+          const size_t n = touching[c];
+          const Pair& p = pairs_[n];
+          while (next < R.own_cross.size() && cross_[R.own_cross[next]] < n) ++next;
+          const bool cross = next < R.own_cross.size() && cross_[R.own_cross[next]] == n;
+          const PairForce& g = cross ? cross_force_[R.own_cross[next]] : f;
+          if (!cross) pair_contact(n, f);
+          const bool a_first = slot_const_[p.a].kin < R.acc_end;
+          add(p, g, a_first || !cross, !a_first || !cross);
+          if (energy) pair_energy_[n] = g.elastic_J;
+          ++count;
         }
-      },
-      tbb::simple_partitioner());
+      }
+      counts[r] = count;
+      add_wall_forces(R.acc_begin, R.acc_end);
+      if (!fuse) return;
+      // This range's sums are complete and no other range reads its bodies now (its pairs
+      // with later ranges were computed before): close its bodies' step and make their part
+      // of the next step's pass, as step_once would.
+      AheadPass A;  // (a local: parts[r] and parts[r + 1] may share a cache line)
+      for (size_t i = cut[r]; i < cut[r + 1]; ++i) {
+        A.finite = close_body(i, kick_s) && A.finite;
+        A.worst = std::max(A.worst, drift_body(i));
+      }
+      parts[r] = A;
+    }
+  });
+  for (int q = 0; q < threads; ++q) range_busy_s_[q] += busy_s[q];
+  ++range_steps_;
+  // Cut again by the measured rates every so often, the list unchanged, when the ranges differ
+  // by more than 4 %.
+  if (range_steps_ >= kRecutSteps) {
+    const auto [lo, hi] = std::minmax_element(range_busy_s_.begin(), range_busy_s_.end());
+    if (*hi > 1.04 * *lo) ranges_threads_ = 0;
+  }
+  if (fuse) {
+    ahead_ = AheadPass{0, true, true};
+    for (int r = 0; r < threads; ++r)
+      ahead_.worst = std::max(ahead_.worst, parts[r].worst), ahead_.finite &= parts[r].finite;
+  }
   for (size_t c : counts) contacts_this_step_ += c;
   if (energy)  // summed in pair order, as the serial pass does
     for (size_t n = 0; n < pairs_.size(); ++n)
       if (pairs_[n].touching) pair_elastic_J_ += pair_energy_[n];
+  return fuse;
+}
+
+void World::add_wall_forces(int acc_begin, int acc_end) {
+  for (const WallAdd& w : wall_adds_)
+    if (w.kin >= acc_begin && w.kin < acc_end)
+      slot_force_[w.kin] += w.force, slot_torque_[w.kin] += w.torque;
 }
 
 void World::add_wall_contacts() {
@@ -1009,6 +1148,7 @@ void World::add_wall_contacts() {
   size_t cursor = 0;   // in wall_order_
   if (wall_order_owner_ != this) wall_order_.clear();
   wall_order_next_.clear();
+  wall_adds_.clear();
   for (size_t wi = 0; wi < walls_.size(); ++wi) {
     Wall& w = walls_[wi];
     if (time_ < w.start_s || time_ >= w.end_s) continue;
@@ -1098,8 +1238,8 @@ void World::add_wall_contacts() {
         c->step = steps_;
         const ContactLaw::Result res = law_.evaluate(in, c->history.data());
         ++contacts_this_step_;
-        slot_force_[kb] += res.force_N;
-        slot_torque_[kb] += (h.point - B.xb).cross(res.force_N) + res.torque_Nm;
+        wall_adds_.push_back(
+            {kb, res.force_N, (h.point - B.xb).cross(res.force_N) + res.torque_Nm});
         w.force_N -= res.force_N;
         if (energy_step()) wall_elastic_J_ += spring_energy_J(res.force_N, h.normal, h.overlap, r);
         work_in_J_ += res.force_N.dot(v_wall) * dt_;
@@ -1262,7 +1402,7 @@ size_t World::threads_allowed() {
 }
 
 bool World::threaded_bodies() const {
-  return bodies_.size() >= kParallelMinBodies && threads_allowed() > 1;
+  return bodies_.size() >= settings_.parallel_min_bodies && threads_allowed() > 1;
 }
 
 void World::step() { advance(1); }
@@ -1292,7 +1432,11 @@ void World::step_once(bool more_follow) {  // (its callers have started the worl
   };
   size_bodies_arrays();
   Pass done;
-  if (threaded_bodies()) {
+  if (ahead_.done) {
+    done = Pass{ahead_.worst, ahead_.finite};
+    ahead_.done = false;
+    ++steps_closed_in_ranges_;
+  } else if (threaded_bodies()) {
     done = tbb::parallel_reduce(
         tbb::blocked_range<size_t>(0, bodies_.size(), 512), Pass{},
         [&](const tbb::blocked_range<size_t>& r, Pass p) { return pass(r.begin(), r.end(), p); },
@@ -1314,7 +1458,7 @@ void World::step_once(bool more_follow) {  // (its callers have started the worl
   // The close waits for the next step's pass unless this step's closed state is read: by the
   // caller, the energy check, or the work of bodies with prescribed motion.
   compute_forces(h, loaded, more_follow && !has_fixed_ && !energy_step());
-  if (close_pending_) return;
+  if (close_pending_ || ahead_.done) return;
   // Work done on the others by bodies moving with a prescribed velocity.
   for (size_t i = 0; i < bodies_.size() && has_fixed_; ++i) {
     const Body& b = bodies_[i];
@@ -1456,6 +1600,7 @@ World::State World::save_state() const {
 }
 
 void World::load_state(const State& s) {
+  ahead_.done = false;  // (a step's pass made ahead belongs to the state it was made from)
   if (s.bodies.size() != bodies_.size())
     throw DemError("checkpoint holds another number of bodies", "");
   // The scenario's fingerprint is checked before this, but a checkpoint damaged in a way its
@@ -1525,6 +1670,24 @@ void World::classify_bodies() {
     lone_[i] = !fixed_[i] && b.sphere_count == 1 && local_[b.first_sphere].isZero(0) &&
                I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff();
   }
+}
+
+void World::body_cuts(int n, std::array<size_t, 65>& cut) const {
+  // Where the pair pass's ranges of accumulators begin, as bodies: a body's passes then run on
+  // the thread that sums its pairs. (Non-decreasing whatever the slots' order: a range that
+  // would begin before the last one begins where that one does.)
+  cut[0] = 0;
+  for (int r = 1; r < n; ++r) {
+    size_t c = bodies_.size() * static_cast<size_t>(r) / static_cast<size_t>(n);
+    if (ranges_threads_ == n) {
+      const int acc = ranges_[r].acc_begin;
+      c = acc >= static_cast<int>(kin_.size()) ? bodies_.size()
+          : spatial_slots_ ? static_cast<size_t>(sphere_body_[slot_sphere_[acc]])
+                           : static_cast<size_t>(acc);
+    }
+    cut[r] = std::min(bodies_.size(), std::max(cut[r - 1], c));
+  }
+  cut[n] = bodies_.size();
 }
 
 }  // namespace dem

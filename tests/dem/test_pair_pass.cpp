@@ -75,6 +75,7 @@ TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
     dem::WorldSettings s = testdem::settings(2e-5);
     s.parallel_min_pairs = 0;    // threads on every pair pass when there are threads
     s.parallel_min_spheres = 0;  // and on every rebuild's search for pairs
+    s.parallel_min_bodies = 0;   // and on the bodies, which the pair ranges then close and drift
     s.spatial_min_spheres = 0;   // and the slots in space's order once the pile is dense
     s.space_order_min_spheres = space_order;
     dem::World one(dem::ContactLaw::from_params(law()), s),
@@ -90,6 +91,10 @@ TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
       two.run_until(0.15);
     }
     EXPECT_GT(one.contact_count(), one.bodies().size());  // a settled pile, not a free fall
+    // On two threads nearly every step's bodies were closed and drifted by the pair ranges
+    // (not the energy checks' steps, nor the last of each run_until).
+    EXPECT_EQ(one.steps_closed_in_ranges(), 0);
+    EXPECT_GT(two.steps_closed_in_ranges(), two.steps() / 2);
     expect_identical(one, two);
   }
 }
@@ -100,6 +105,9 @@ TEST(PairPass, AWorldResumedFromItsStateContinuesBitForBit) {
     dem::WorldSettings s = testdem::settings(2e-5);
     s.spatial_min_spheres = 0;
     s.space_order_min_spheres = space_order;
+    s.parallel_min_pairs = 0;  // (on two threads: the ranges close and drift their bodies)
+    s.parallel_min_bodies = 0;
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
     dem::World whole(dem::ContactLaw::from_params(law()), s);
     build(whole, true);     // kept in space's order, not as added: the resumed world must find it
     whole.run_until(0.02);  // still falling: sparse
@@ -206,6 +214,7 @@ TEST(PairPass, ClosingEachStepInTheNextStepsPassChangesNoBit) {
     dem::WorldSettings s = testdem::settings(2e-5);
     s.spatial_min_spheres = 0;
     s.parallel_min_pairs = 0;
+    s.parallel_min_bodies = 0;
     dem::World stepped(dem::ContactLaw::from_params(law()), s),
         advanced(dem::ContactLaw::from_params(law()), s);
     build(stepped, true);

@@ -90,8 +90,13 @@ struct WorldSettings {
   double skin_m = 0;                  // 0: 0.2 x the largest sphere radius
   double max_overlap_fraction = 0.5;  // blow-up detector: overlap / radius
   // The pair pass runs on threads only for at least this many pairs: below, waking them costs
-  // more than the pass. The result is the same either way, bit for bit.
-  size_t parallel_min_pairs = 16384;
+  // more than the pass. The result is the same either way, bit for bit. (16,384 before the
+  // ranges closed and drifted their own bodies: the pour's first 4,730 steps then ran with the
+  // pass on one thread.)
+  size_t parallel_min_pairs = 4096;
+  // The per-body passes run on threads for this many bodies (each body is on its own there, so
+  // the result does not depend on it).
+  size_t parallel_min_bodies = 4096;
   // The neighbour-list rebuild searches the cells for pairs on threads from this many spheres
   // on (each thread a run of cells, joined in cell order): the same list either way.
   size_t parallel_min_spheres = 4096;
@@ -179,6 +184,9 @@ class World {
   double bounding_radius_m(int b) const { return frames_[body_at_[b]].bounding_radius_m; }
   double kinetic_energy_J() const;
   size_t contact_count() const { return contacts_this_step_; }
+  // Steps whose pass over the bodies was made by the threaded pair pass's ranges, each closing
+  // and drifting its own bodies (a count for tests and benchmarks: the result is the same).
+  int64_t steps_closed_in_ranges() const { return steps_closed_in_ranges_; }
   // Removes a body (its spheres no longer interact); indices of other bodies are kept.
   void remove_body(int b);
   // Stops a body where it is (no velocity, no spin), as a hand holding it would; the energy
@@ -206,6 +214,7 @@ class World {
     int i, j;  // spheres of different bodies, i's index below j's: the direction of the history
     int a, b;  // the slots of i and j
     bool touching = false;
+    bool cross = false;  // reaches from one range of the threaded pass into a later one
   };
   // What the pair pass reads, in slots: the spheres in the spatial order of the last rebuild
   // (cell by cell, in a large dense packing) or in their own order. In space's order each step
@@ -244,12 +253,16 @@ class World {
   bool update_touching(size_t n, int history_size);
   // Which of pairs [n0, n1) touch (their indices into `touching`, returns how many); those that
   // stopped touching forget their history.
-  size_t touching_pairs(size_t n0, size_t n1, size_t* touching);
+  // cross_done: a pair reaching into a later range (Pair::cross) was tested in the threaded
+  // pass's first part; its flag is taken as it is (its second sphere may be moving by now).
+  size_t touching_pairs(size_t n0, size_t n1, size_t* touching, bool cross_done = false);
   // One touching contact: its force on i, the torques on i and j about their centres of mass and
   // (on energy-check steps) the energy its springs hold.
   void pair_contact(size_t n, PairForce& out);
   void pair_pass_serial();
-  void pair_pass_threaded();
+  // kick_s > 0: each range also closes its bodies' step with that half kick and drifts them
+  // through the next step (see ahead_); returns whether it did.
+  bool pair_pass_threaded(double kick_s = 0);
   // Its spheres' world positions into pos_ (R: its rotation matrix, when already made).
   void place_spheres(const Body& b, const Eigen::Matrix3d* R = nullptr);
   void update_sphere_positions();
@@ -264,13 +277,38 @@ class World {
   bool close_body(size_t i, double kick_s);
   [[noreturn]] void throw_non_finite() const;  // names the first body that is not finite
   bool close_pending_ = false;
+  // The next step's pass over the bodies, done ahead by the pair pass's ranges (each range's
+  // bodies once its sums are complete, on the thread that made them): its result, and whether
+  // it is there to be taken.
+  struct AheadPass {
+    double worst = 0;
+    bool finite = true, done = false;
+  } ahead_;
+  int64_t steps_closed_in_ranges_ = 0;
+  // The wall contacts' forces, in the wall pass's order, each added to its accumulator after
+  // that accumulator's pairs (the serial pass's order, whichever thread adds it).
+  struct WallAdd {
+    int kin;
+    Eigen::Vector3d force, torque;
+  };
+  std::vector<WallAdd> wall_adds_;
+  void add_wall_forces(int acc_begin, int acc_end);
+  bool ranges_hold_bodies_ = false;  // every body's slots lie in one range (partition_pairs)
+  // Measured balance (as LAMMPS's fix balance does for domains): each range's busy seconds since
+  // the ranges were cut, over the cost the model gave it, weighs the accumulators that were in it
+  // at the next cut. Timing moves only the cuts; the sums are the same whatever they are.
+  std::vector<double> range_busy_s_, range_model_, range_rate_;
+  std::vector<int> range_acc_begin_;
+  int range_steps_ = 0;
   void size_bodies_arrays();
   // One body's drift (and rotation), its spheres placed and loaded; returns its spheres' largest
   // squared travel since the neighbour list was built.
   double drift_body(size_t i);
-  // The per-body passes run on threads for this many bodies (each body is on its own there, so
-  // the result does not depend on it).
-  static constexpr size_t kParallelMinBodies = 4096;
+  // The cost model the cuts start from, in units of a pair that does not touch: an accumulator
+  // (its body's closing kick and drift, about 2.4 pairs' time in a one-thread profile) and a
+  // touching pair's extra (its contact law).
+  static constexpr double kCutAccumulatorWeight = 2.4, kCutTouchingWeight = 3;
+  static constexpr int kRecutSteps = 64;  // steps between checks of the measured balance
   bool threaded_bodies() const;
   static size_t threads_allowed();                                   // TBB's current limit
   void load_body(size_t i, const Eigen::Vector3d* omega = nullptr);  // omega: when known
@@ -317,6 +355,7 @@ class World {
   std::vector<PairForce> cross_force_;
   std::vector<double> pair_energy_;  // per pair, on energy-check steps
   void partition_pairs(int threads);
+  void body_cuts(int n, std::array<size_t, 65>& cut) const;
   std::vector<int> slot_sphere_, sphere_slot_;  // slot -> sphere; sphere -> slot (-1: inactive)
   std::vector<Eigen::Vector4d> slot_x_;  // sphere centre (world) and radius (spatial slots only)
   std::vector<SlotKin> kin_;             // per slot (spatial slots), else per body
