@@ -941,15 +941,22 @@ void World::partition_pairs(int threads) {
   };
   const double per_acc = kCutAccumulatorWeight, per_touch = kCutTouchingWeight;
   const int K = static_cast<int>(kin_.size());
-  // The rate of each old range (busy seconds per unit of modelled cost), smoothed.
+  // The rate of each old range (busy seconds per unit of modelled cost) over their mean, kept
+  // within a factor of 4 and smoothed; 1 for a range with no cost or no time (an empty one).
   if (static_cast<int>(range_busy_s_.size()) == threads && range_steps_ > 0) {
     if (static_cast<int>(range_rate_.size()) != threads) range_rate_.assign(threads, 0);
-    double mean = 0;
-    for (int q = 0; q < threads; ++q) mean += range_busy_s_[q] / std::max(1e-30, range_model_[q]);
-    mean /= threads;
+    std::vector<double> rate(threads, 0);
+    double sum = 0;
+    int counted = 0;
+    for (int q = 0; q < threads; ++q)
+      if (range_model_[q] > 0 && range_busy_s_[q] > 0) {
+        rate[q] = range_busy_s_[q] / range_model_[q];
+        sum += rate[q], ++counted;
+      }
     for (int q = 0; q < threads; ++q) {
-      const double rate = range_busy_s_[q] / std::max(1e-30, range_model_[q]) / mean;
-      range_rate_[q] = range_rate_[q] > 0 ? 0.5 * (range_rate_[q] + rate) : rate;
+      const double r =
+          counted > 0 && rate[q] > 0 ? std::clamp(rate[q] * counted / sum, 0.25, 4.0) : 1.0;
+      range_rate_[q] = range_rate_[q] > 0 ? 0.5 * (range_rate_[q] + r) : r;
     }
   } else {
     range_rate_.assign(threads, 1.0);
