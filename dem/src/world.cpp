@@ -21,8 +21,8 @@ namespace dem {
 
 namespace {
 // Runs f(r) for r in [0, n), one task each, and task r on the thread of arena index r when that
-// thread is free to take it: each step's passes then find in a core's cache what the same core
-// wrote in the step before (the ranges are the same from step to step).
+// thread is free to take it: the pair pass's range r then finds in its core's cache the bodies
+// the same core closed and drifted in the step before (the ranges stay between cuts).
 template <class F>
 void on_own_threads(int n, F&& f) {
   std::array<std::atomic<bool>, 64> taken{};
@@ -962,16 +962,17 @@ void World::partition_pairs(int threads) {
     range_rate_.assign(threads, 1.0);
     range_acc_begin_.assign(threads, 0);
   }
-  std::vector<double> acc_cost(K, per_acc);
+  // Each accumulator's modelled cost, and that weighed by the rate of the old range it was in.
+  std::vector<double> model_cost(K, per_acc), acc_cost(K);
   {
     size_t m = 0;
     for (int k = 0; k < K; ++k)
       for (; m < pairs_.size() && first(m) == k; ++m)
-        acc_cost[k] += 1 + per_touch * pairs_[m].touching;
+        model_cost[k] += 1 + per_touch * pairs_[m].touching;
     int q = 0;
     for (int k = 0; k < K; ++k) {
       while (q + 1 < threads && k >= range_acc_begin_[q + 1]) ++q;
-      acc_cost[k] *= range_rate_[q];
+      acc_cost[k] = model_cost[k] * range_rate_[q];
     }
   }
   double total = 0;
@@ -1005,7 +1006,7 @@ void World::partition_pairs(int threads) {
   for (int q = 0; q < threads; ++q) {
     range_acc_begin_[q] = ranges_[q].acc_begin;
     for (int k = ranges_[q].acc_begin; k < ranges_[q].acc_end; ++k)
-      range_model_[q] += acc_cost[k] / range_rate_[q];
+      range_model_[q] += model_cost[k];
   }
   range_busy_s_.assign(threads, 0);
   range_steps_ = 0;
@@ -1024,10 +1025,20 @@ void World::partition_pairs(int threads) {
       cross_.push_back(m);
     }
   ranges_threads_ = threads;
-  // Each body's slots in the range its first body cut puts it in: then a range may close and
-  // drift its bodies on its own (pair_pass_threaded).
-  std::array<size_t, 65> cut;
-  body_cuts(threads, cut);
+  // Where the ranges begin, as bodies (non-decreasing whatever the slots' order: a range that
+  // would begin before the last one begins where that one does); and each body's slots in the
+  // range that cut puts it in: then a range may close and drift its bodies on its own
+  // (pair_pass_threaded).
+  std::vector<size_t>& cut = ranges_body_cut_;
+  cut.assign(threads + 1, 0);
+  for (int q = 1; q < threads; ++q) {
+    const int acc = ranges_[q].acc_begin;
+    const size_t c = acc >= K         ? bodies_.size()
+                     : spatial_slots_ ? static_cast<size_t>(sphere_body_[slot_sphere_[acc]])
+                                      : static_cast<size_t>(acc);
+    cut[q] = std::min(bodies_.size(), std::max(cut[q - 1], c));
+  }
+  cut[threads] = bodies_.size();
   ranges_hold_bodies_ = true;
   for (int q = 0; q < threads && ranges_hold_bodies_; ++q)
     for (size_t i = cut[q]; i < cut[q + 1] && ranges_hold_bodies_; ++i) {
@@ -1061,9 +1072,8 @@ bool World::pair_pass_threaded(double kick_s) {
   std::vector<size_t> counts(threads, 0);
   const bool fuse = kick_s > 0 && ranges_hold_bodies_ && !energy;
   std::array<double, 64> busy_s{};
-  std::array<size_t, 65> cut;
   std::array<AheadPass, 64> parts;
-  if (fuse) body_cuts(threads, cut);
+  const std::vector<size_t>& cut = ranges_body_cut_;
   auto add = [&](const Pair& p, const PairForce& f, bool side_a, bool side_b) {
     const int ia = slot_const_[p.a].kin, ib = slot_const_[p.b].kin;
     if (side_a) slot_force_[ia] += f.force, slot_torque_[ia] += f.torque_i;
@@ -1677,24 +1687,6 @@ void World::classify_bodies() {
     lone_[i] = !fixed_[i] && b.sphere_count == 1 && local_[b.first_sphere].isZero(0) &&
                I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff();
   }
-}
-
-void World::body_cuts(int n, std::array<size_t, 65>& cut) const {
-  // Where the pair pass's ranges of accumulators begin, as bodies: a body's passes then run on
-  // the thread that sums its pairs. (Non-decreasing whatever the slots' order: a range that
-  // would begin before the last one begins where that one does.)
-  cut[0] = 0;
-  for (int r = 1; r < n; ++r) {
-    size_t c = bodies_.size() * static_cast<size_t>(r) / static_cast<size_t>(n);
-    if (ranges_threads_ == n) {
-      const int acc = ranges_[r].acc_begin;
-      c = acc >= static_cast<int>(kin_.size()) ? bodies_.size()
-          : spatial_slots_ ? static_cast<size_t>(sphere_body_[slot_sphere_[acc]])
-                           : static_cast<size_t>(acc);
-    }
-    cut[r] = std::min(bodies_.size(), std::max(cut[r - 1], c));
-  }
-  cut[n] = bodies_.size();
 }
 
 }  // namespace dem

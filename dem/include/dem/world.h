@@ -355,7 +355,7 @@ class World {
   std::vector<PairForce> cross_force_;
   std::vector<double> pair_energy_;  // per pair, on energy-check steps
   void partition_pairs(int threads);
-  void body_cuts(int n, std::array<size_t, 65>& cut) const;
+  std::vector<size_t> ranges_body_cut_;         // the first body of each range (and the end)
   std::vector<int> slot_sphere_, sphere_slot_;  // slot -> sphere; sphere -> slot (-1: inactive)
   std::vector<Eigen::Vector4d> slot_x_;  // sphere centre (world) and radius (spatial slots only)
   std::vector<SlotKin> kin_;             // per slot (spatial slots), else per body
