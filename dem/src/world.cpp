@@ -735,15 +735,17 @@ void World::compute_forces(double kick_s, bool bodies_loaded, bool defer_close) 
     slot_torque_.assign(kin_.size(), Eigen::Vector3d::Zero());
   }
   pair_elastic_J_ = 0;
-  // The wall contacts first (their forces wait in wall_adds_), so that a range of the threaded
-  // pair pass holds every sum of its accumulators when its pairs are done.
-  add_wall_contacts();
+  // The wall contacts before the pairs' sums are complete (their forces wait in a WallSink),
+  // so that a range of the threaded pair pass holds every sum of its accumulators when its
+  // pairs are done.
+  prepare_walls();
   bool ahead = false;
   if (threads_allowed() > 1 && pairs_.size() >= settings_.parallel_min_pairs) {
     ahead = pair_pass_threaded(defer_close && threaded_bodies() ? kick_s : 0);
   } else {
+    wall_pass_serial();
     pair_pass_serial();
-    add_wall_forces(0, static_cast<int>(kin_.size()));
+    add_wall_forces(wall_sinks_[0].adds, 0, static_cast<int>(kin_.size()));
   }
   for (const auto& [wi, d] : hand_moves_) work_in_J_ -= 0.5 * walls_[wi].force_N.dot(d);
   hand_moves_.clear();
@@ -933,6 +935,7 @@ void World::partition_pairs(int threads) {
   // it, and a body's slots are consecutive), each with about as much of a step's work: its pairs,
   // a touching one weighing more, and the passes over its bodies, which take the same cuts.
   ranges_.assign(threads, PairRange{});
+  ++partition_stamp_;
   cross_.clear();
   for (Pair& p : pairs_) p.cross = false;
   auto first = [&](size_t n) {
@@ -1058,6 +1061,10 @@ bool World::pair_pass_threaded(double kick_s) {
   // into it (computed beforehand: they come first in pair order), then its own pairs'.
   const int threads = static_cast<int>(std::min<size_t>(threads_allowed(), 64));
   if (ranges_threads_ != threads) partition_pairs(threads);
+  // The wall contacts of each range's spheres in the range (else all of them first, here).
+  const bool walls_in_ranges = split_walls(threads);
+  if (!walls_in_ranges) wall_pass_serial();
+  if (wall_sinks_.size() < size_t(threads)) wall_sinks_.resize(threads);
   cross_force_.resize(cross_.size());
   const int H = law_.history_size();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, cross_.size(), 64),
@@ -1090,6 +1097,17 @@ bool World::pair_pass_threaded(double kick_s) {
     } busy{std::chrono::steady_clock::now(), busy_s[r]};
     {
       const PairRange& R = ranges_[r];
+      if (walls_in_ranges) {
+        WallSink& s = wall_sinks_[r];
+        start_wall_pass(s);
+        for (size_t wi = 0; wi < walls_.size(); ++wi) {
+          if (wall_views_[wi].on) {
+            const std::vector<size_t>& split = wall_lists_[wi].range_split;
+            wall_contacts(wi, split[r], split[r + 1], threads, r, s);
+          }
+          s.wall_end.push_back(s.done.size());
+        }
+      }
       for (const size_t c : R.incoming) {  // this range's accumulator is the second
         const PairForce& f = cross_force_[c];
         if (!f.active) continue;
@@ -1115,7 +1133,7 @@ bool World::pair_pass_threaded(double kick_s) {
         }
       }
       counts[r] = count;
-      add_wall_forces(R.acc_begin, R.acc_end);
+      add_wall_forces(wall_sinks_[walls_in_ranges ? r : 0].adds, R.acc_begin, R.acc_end);
       if (!fuse) return;
       // This range's sums are complete and no other range reads its bodies now (its pairs
       // with later ranges were computed before): close its bodies' step and make their part
@@ -1128,6 +1146,7 @@ bool World::pair_pass_threaded(double kick_s) {
       parts[r] = A;
     }
   });
+  if (walls_in_ranges) finish_walls(threads), ++steps_walls_in_ranges_;
   for (int q = 0; q < threads; ++q) range_busy_s_[q] += busy_s[q];
   ++range_steps_;
   // Cut again by the measured rates every so often, the list unchanged, when the ranges differ
@@ -1148,179 +1167,268 @@ bool World::pair_pass_threaded(double kick_s) {
   return fuse;
 }
 
-void World::add_wall_forces(int acc_begin, int acc_end) {
-  for (const WallAdd& w : wall_adds_)
+void World::add_wall_forces(const std::vector<WallAdd>& adds, int acc_begin, int acc_end) {
+  for (const WallAdd& w : adds)
     if (w.kin >= acc_begin && w.kin < acc_end)
       slot_force_[w.kin] += w.force, slot_torque_[w.kin] += w.torque;
 }
 
-void World::add_wall_contacts() {
-  struct Hit {
-    Eigen::Vector3d point, normal;  // normal: from the sphere towards the wall
-    double overlap;
-    int feature_id, feature_kind;
-  };
-  std::vector<Hit> hits;
-  size_t touched = 0;  // stored wall contacts touched this step
-  size_t cursor = 0;   // in wall_order_
-  if (wall_order_owner_ != this) wall_order_.clear();
-  wall_order_next_.clear();
-  wall_adds_.clear();
+void World::prepare_walls() {
+  // (Sized first: the views point into these.)
+  if (wall_lists_.size() < walls_.size()) wall_lists_.resize(walls_.size());
+  if (moved_triangles_.size() < walls_.size()) moved_triangles_.resize(walls_.size());
+  wall_views_.assign(walls_.size(), WallView{});
+  if (wall_order_owner_ != this) wall_order_.clear(), wall_order_passes_ = 0;
   for (size_t wi = 0; wi < walls_.size(); ++wi) {
-    Wall& w = walls_[wi];
+    const Wall& w = walls_[wi];
+    WallView& v = wall_views_[wi];
     if (time_ < w.start_s || time_ >= w.end_s) continue;
+    v.on = true;
     // A static wall is where it was made; a moving one is posed for this time.
-    const bool moving = !wall_is_static(w);
-    Eigen::Vector3d p0 = w.point_m, n0 = w.normal;
-    moved_triangles_.clear();
-    if (moving) {
+    v.moving = !wall_is_static(w);
+    v.p0 = w.point_m, v.n0 = w.normal;
+    if (v.moving) {
       Eigen::Matrix3d R;
       Eigen::Vector3d t;
       wall_pose(w, R, t);
+      auto& moved = moved_triangles_[wi];
+      moved.clear();
       if (w.kind == Wall::Kind::triangles)
         for (const auto& tr : w.triangles)
-          moved_triangles_.push_back({R * tr[0] + t, R * tr[1] + t, R * tr[2] + t});
-      p0 = R * w.point_m + t, n0 = R * w.normal;
+          moved.push_back({R * tr[0] + t, R * tr[1] + t, R * tr[2] + t});
+      v.p0 = R * w.point_m + t, v.n0 = R * w.normal;
     }
-    const std::vector<std::array<Eigen::Vector3d, 3>>& tris =
-        moving ? moved_triangles_ : w.triangles;
-    bool current = !moving && list_current_[wi];
-    if (!moving && !current) {
-      if (wall_lists_.size() < walls_.size()) wall_lists_.resize(walls_.size());
+    v.tris = v.moving ? &moved_triangles_[wi] : &w.triangles;
+    bool current = !v.moving && list_current_[wi];
+    if (!v.moving && !current) {
       build_wall_list(wi);
       current = wall_list_current(wi);
     }
-    const WallList* list = current && settings_.wall_lists ? &wall_lists_[wi] : nullptr;
-    const size_t count = list ? list->spheres.size() : pos_.size();
-    // (Decided once per wall: the contacts below write to the world, so the compiler cannot.)
-    const bool ask_ahead = list && pos_.size() >= kPrefetchMinSpheres;
-    for (size_t c = 0; c < count; ++c) {
-      const size_t k = list ? list->spheres[c] : c;
-      if (ask_ahead && c + kWallPrefetch < count) {
-        // A list in sphere order is scattered through the sphere arrays when the spheres are
-        // not in space's order (a pour): a cache miss in each array per sphere, one after the
-        // other. Asked for ahead, they overlap.
-        const int kf = list->spheres[c + kWallPrefetch];
-        __builtin_prefetch(&sphere_slot_[kf]);
-        __builtin_prefetch(&radius_[kf]);
-        if (!spatial_slots_) __builtin_prefetch(&pos_[kf]);  // (else the list walks the slots)
+    v.list = current && settings_.wall_lists ? &wall_lists_[wi] : nullptr;
+    v.count = v.list ? v.list->spheres.size() : pos_.size();
+    // (Decided once per wall: the contacts write to the world, so the compiler cannot.)
+    v.ask_ahead = v.list && pos_.size() >= kPrefetchMinSpheres;
+  }
+}
+
+bool World::split_walls(int threads) {
+  // A list is in slot order, and the accumulators of slots in order do not decrease (a slot's
+  // own, or its body's), so each range's spheres are one stretch of it.
+  for (size_t wi = 0; wi < walls_.size(); ++wi) {
+    if (!wall_views_[wi].on) continue;
+    if (!wall_views_[wi].list) return false;
+    WallList& L = wall_lists_[wi];
+    if (L.split_stamp == partition_stamp_ && L.range_split.size() == size_t(threads) + 1) continue;
+    L.range_split.assign(threads + 1, L.spheres.size());
+    L.range_split[0] = 0;
+    int q = 1, last = -1;
+    for (size_t c = 0; c < L.spheres.size(); ++c) {
+      const int a = sphere_slot_[L.spheres[c]];
+      if (a < 0 || slot_const_[a].kin < last) return false;
+      last = slot_const_[a].kin;
+      while (q < threads && last >= ranges_[q].acc_begin) L.range_split[q++] = c;
+    }
+    L.split_stamp = partition_stamp_;
+  }
+  return true;
+}
+
+void World::start_wall_pass(WallSink& s) {
+  s.adds.clear();
+  s.done.clear();
+  s.wall_end.clear();
+  s.fresh.clear();
+  s.cursor = 0, s.touched = 0;
+}
+
+void World::wall_contacts(size_t wi, size_t c0, size_t c1, size_t passes, size_t pass,
+                          WallSink& s) {
+  const Wall& w = walls_[wi];
+  const WallView& v = wall_views_[wi];
+  const WallList* list = v.list;
+  const std::vector<std::array<Eigen::Vector3d, 3>>& tris = *v.tris;
+  const Eigen::Vector3d p0 = v.p0, n0 = v.n0;
+  const bool energy = energy_step();
+  // The last step's contacts of this wall and pass begin here in its list, when it was made by
+  // as many passes (else the walk goes on from the last wall, as one pass's does).
+  if (wall_order_passes_ == passes && wi * passes + pass < wall_order_start_.size())
+    s.cursor = wall_order_start_[wi * passes + pass];
+  for (size_t c = c0; c < c1; ++c) {
+    const size_t k = list ? list->spheres[c] : c;
+    if (v.ask_ahead && c + kWallPrefetch < v.count) {
+      // A list in sphere order is scattered through the sphere arrays when the spheres are
+      // not in space's order (a pour): a cache miss in each array per sphere, one after the
+      // other. Asked for ahead, they overlap.
+      const int kf = list->spheres[c + kWallPrefetch];
+      __builtin_prefetch(&sphere_slot_[kf]);
+      __builtin_prefetch(&radius_[kf]);
+      if (!spatial_slots_) __builtin_prefetch(&pos_[kf]);  // (else the list walks the slots)
+    }
+    // A list holds only active bodies that move under forces (a body removed or loaded
+    // rebuilds it): the check that reads the body, a cache miss per sphere, is for no list.
+    if (!list && (!active_[sphere_body_[k]] || fixed_[sphere_body_[k]])) continue;
+    // What the contact needs of its sphere and body is in the sphere's slot (a list is in slot
+    // order, so in a dense packing these are near each other), and its force goes there.
+    const int a = sphere_slot_[k];
+    if (a < 0) continue;  // (a list left from before every body was removed)
+    const Eigen::Vector3d x = spatial_slots_ ? Eigen::Vector3d(slot_x_[a].head<3>()) : pos_[k];
+    const double r = radius_[k];
+    // One contact of this sphere with the wall.
+    auto touch = [&](const WallHit& h) {
+      const int kb = slot_const_[a].kin;
+      const SlotKin B = slot_kin(slot_const_[a]);
+      if (h.overlap > settings_.max_overlap_fraction * r) {
+        std::ostringstream m;
+        m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body "
+          << body_id_[sphere_body_[k]] << " and wall '"
+          << (w.name.empty() ? std::to_string(wi) : w.name) << "' at t = " << time_ << " s";
+        throw overlap_error(k, m.str(),
+                            "the body started inside the wall, the time step "
+                            "is too large, or the wall moves too fast");
       }
-      // A list holds only active bodies that move under forces (a body removed or loaded
-      // rebuilds it): the check that reads the body, a cache miss per sphere, is for no list.
-      if (!list && (!active_[sphere_body_[k]] || fixed_[sphere_body_[k]])) continue;
-      // What the contact needs of its sphere and body is in the sphere's slot (a list is in slot
-      // order, so in a dense packing these are near each other), and its force goes there.
-      const int a = sphere_slot_[k];
-      if (a < 0) continue;  // (a list left from before every body was removed)
-      const Eigen::Vector3d x = spatial_slots_ ? Eigen::Vector3d(slot_x_[a].head<3>()) : pos_[k];
-      const double r = radius_[k];
-      // One contact of this sphere with the wall.
-      auto touch = [&](const Hit& h) {
-        const int kb = slot_const_[a].kin;
-        const SlotKin B = slot_kin(slot_const_[a]);
-        if (h.overlap > settings_.max_overlap_fraction * r) {
-          std::ostringstream m;
-          m << "overlap of " << 100 * h.overlap / r << " % of a sphere's radius between body "
-            << body_id_[sphere_body_[k]] << " and wall '"
-            << (w.name.empty() ? std::to_string(wi) : w.name) << "' at t = " << time_ << " s";
-          throw overlap_error(k, m.str(),
-                              "the body started inside the wall, the time step "
-                              "is too large, or the wall moves too fast");
+      ContactInput in;
+      in.overlap_m = h.overlap;
+      in.normal = h.normal;
+      in.radius_eff_m = r;
+      in.mass_eff_kg = 1.0 / slot_const_[a].inv_mass_per_kg;
+      const Eigen::Vector3d v_wall = wall_point_velocity(w, h.point);
+      in.v_rel = (B.v + B.w.cross(h.point - B.xb)) - v_wall;
+      in.w_rel = B.w - w.motion.angular_velocity_rad_s;
+      in.friction = w.friction;
+      in.dt_s = dt_;
+      const uint64_t key = wall_key(sphere_id_[k], static_cast<int>(wi), h.feature_id);
+      WallContact* found = nullptr;
+      // Where the last step's list says it is (or one further on: a contact before it ended);
+      // else in the store (only looked up here: a new contact is stored by finish_walls).
+      for (int ahead = 0; ahead < 2 && !found && s.cursor + ahead < wall_order_.size(); ++ahead)
+        if (wall_order_[s.cursor + ahead].first == key) {
+          found = wall_order_[s.cursor + ahead].second;
+          s.cursor += ahead + 1;
         }
-        ContactInput in;
-        in.overlap_m = h.overlap;
-        in.normal = h.normal;
-        in.radius_eff_m = r;
-        in.mass_eff_kg = 1.0 / slot_const_[a].inv_mass_per_kg;
-        const Eigen::Vector3d v_wall = wall_point_velocity(w, h.point);
-        in.v_rel = (B.v + B.w.cross(h.point - B.xb)) - v_wall;
-        in.w_rel = B.w - w.motion.angular_velocity_rad_s;
-        in.friction = w.friction;
-        in.dt_s = dt_;
-        const uint64_t key = wall_key(sphere_id_[k], static_cast<int>(wi), h.feature_id);
-        WallContact* c = nullptr;
-        // Where the last step's list says it is (or one further on: a contact before it ended).
-        for (int ahead = 0; ahead < 2 && !c && cursor + ahead < wall_order_.size(); ++ahead)
-          if (wall_order_[cursor + ahead].first == key) {
-            c = wall_order_[cursor + ahead].second;
-            cursor += ahead + 1;
-          }
-        if (!c) {
-          auto [it, fresh] = wall_history_.try_emplace(key);
-          if (fresh) it->second.history.assign(law_.history_size(), 0.0);
-          c = &it->second;
-        }
-        wall_order_next_.push_back({key, c});
-        touched += c->step != steps_;
-        c->step = steps_;
-        const ContactLaw::Result res = law_.evaluate(in, c->history.data());
-        ++contacts_this_step_;
-        wall_adds_.push_back(
-            {kb, res.force_N, (h.point - B.xb).cross(res.force_N) + res.torque_Nm});
-        w.force_N -= res.force_N;
-        if (energy_step()) wall_elastic_J_ += spring_energy_J(res.force_N, h.normal, h.overlap, r);
-        work_in_J_ += res.force_N.dot(v_wall) * dt_;
-      };
-      // A plane or a cylinder touches a sphere once at most: that contact at once; triangles
-      // collect theirs first, to keep only faces or the deepest.
-      hits.clear();
-      if (w.kind == Wall::Kind::plane) {
-        const double dist = (x - p0).dot(n0);
-        if (dist < r && dist > -r) touch({x - dist * n0, -n0, r - dist, 0, 0});
-      } else if (w.kind == Wall::Kind::cylinder) {
-        const Eigen::Vector3d rel = x - p0;
-        const double s = rel.dot(n0);
-        if (s < w.axial_min_m || s > w.axial_max_m) continue;
-        const Eigen::Vector3d rho = rel - s * n0;
-        const double rn = rho.norm();
-        if (!(rn > 0)) continue;
-        const Eigen::Vector3d out = rho / rn;
-        // Inner surface: the wall is outward from the sphere. A thin tube's outer surface is
-        // inward when the sphere is outside it.
-        const double gap = w.radius_m - rn;  // > 0: the sphere's centre is inside
-        if (w.two_sided && gap < 0 && -gap < r)
-          touch({p0 + s * n0 + w.radius_m * out, -out, r + gap, 0, 0});
-        else if (gap < r && (gap >= 0 || !w.two_sided))
-          touch({p0 + s * n0 + w.radius_m * out, out, r - gap, 0, 0});
+      if (!found) {
+        const auto it = wall_history_.find(key);
+        if (it != wall_history_.end()) found = &it->second;
+      }
+      double* history;
+      size_t fresh_index = 0;
+      if (found) {
+        s.touched += found->step != steps_;
+        found->step = steps_;
+        history = found->history.data();
       } else {
-        const size_t t0 = list ? list->tri_begin[c] : 0,
-                     t1 = list ? list->tri_begin[c + 1] : tris.size();
-        for (size_t tk = t0; tk < t1; ++tk) {
-          const size_t ti = list ? list->tris[tk] : tk;
-          const auto& tr = tris[ti];
-          // Cheap reject by the triangle's bounding box (a static wall's, from its list).
-          const Eigen::Vector3d lo = list ? list->boxes[ti][0]
-                                          : tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
-                                hi = list ? list->boxes[ti][1]
-                                          : tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
-          if ((x.array() < lo.array() - r).any() || (x.array() > hi.array() + r).any()) continue;
-          int feature;
-          const Eigen::Vector3d q = closest_on_triangle(x, tr[0], tr[1], tr[2], feature);
-          const Eigen::Vector3d dv = q - x;
-          const double d2 = dv.squaredNorm();
-          if (!(d2 < r * r && d2 > 0)) continue;  // the root only for a touch
-          const double dist = std::sqrt(d2);
-          hits.push_back({q, dv / dist, r - dist, static_cast<int>(ti), feature});
-        }
-        // A sphere on a face also touches that face's edges through its neighbours: keep face
-        // contacts if there are any, else only the deepest edge or vertex contact.
-        if (hits.size() > 1) {
-          const bool any_face = std::any_of(hits.begin(), hits.end(),
-                                            [](const Hit& h) { return h.feature_kind == 0; });
-          if (any_face) {
-            hits.erase(std::remove_if(hits.begin(), hits.end(),
-                                      [](const Hit& h) { return h.feature_kind != 0; }),
-                       hits.end());
-          } else {
-            auto deepest =
-                std::max_element(hits.begin(), hits.end(),
-                                 [](const Hit& a, const Hit& c) { return a.overlap < c.overlap; });
-            const Hit keep = *deepest;
-            hits.assign(1, keep);
-          }
+        fresh_index = s.fresh.size();
+        s.fresh.emplace_back(law_.history_size(), 0.0);
+        history = s.fresh.back().data();
+        ++s.touched;
+      }
+      const ContactLaw::Result res = law_.evaluate(in, history);
+      s.adds.push_back({kb, res.force_N, (h.point - B.xb).cross(res.force_N) + res.torque_Nm});
+      s.done.push_back({key, found, fresh_index, res.force_N, res.force_N.dot(v_wall) * dt_,
+                        energy ? spring_energy_J(res.force_N, h.normal, h.overlap, r) : 0.0});
+    };
+    // A plane or a cylinder touches a sphere once at most: that contact at once; triangles
+    // collect theirs first, to keep only faces or the deepest.
+    std::vector<WallHit>& hits = s.hits;
+    hits.clear();
+    if (w.kind == Wall::Kind::plane) {
+      const double dist = (x - p0).dot(n0);
+      if (dist < r && dist > -r) touch({x - dist * n0, -n0, r - dist, 0, 0});
+    } else if (w.kind == Wall::Kind::cylinder) {
+      const Eigen::Vector3d rel = x - p0;
+      const double sa = rel.dot(n0);
+      if (sa < w.axial_min_m || sa > w.axial_max_m) continue;
+      const Eigen::Vector3d rho = rel - sa * n0;
+      const double rn = rho.norm();
+      if (!(rn > 0)) continue;
+      const Eigen::Vector3d out = rho / rn;
+      // Inner surface: the wall is outward from the sphere. A thin tube's outer surface is
+      // inward when the sphere is outside it.
+      const double gap = w.radius_m - rn;  // > 0: the sphere's centre is inside
+      if (w.two_sided && gap < 0 && -gap < r)
+        touch({p0 + sa * n0 + w.radius_m * out, -out, r + gap, 0, 0});
+      else if (gap < r && (gap >= 0 || !w.two_sided))
+        touch({p0 + sa * n0 + w.radius_m * out, out, r - gap, 0, 0});
+    } else {
+      const size_t t0 = list ? list->tri_begin[c] : 0,
+                   t1 = list ? list->tri_begin[c + 1] : tris.size();
+      for (size_t tk = t0; tk < t1; ++tk) {
+        const size_t ti = list ? list->tris[tk] : tk;
+        const auto& tr = tris[ti];
+        // Cheap reject by the triangle's bounding box (a static wall's, from its list).
+        const Eigen::Vector3d lo =
+                                  list ? list->boxes[ti][0] : tr[0].cwiseMin(tr[1]).cwiseMin(tr[2]),
+                              hi =
+                                  list ? list->boxes[ti][1] : tr[0].cwiseMax(tr[1]).cwiseMax(tr[2]);
+        if ((x.array() < lo.array() - r).any() || (x.array() > hi.array() + r).any()) continue;
+        int feature;
+        const Eigen::Vector3d q = closest_on_triangle(x, tr[0], tr[1], tr[2], feature);
+        const Eigen::Vector3d dv = q - x;
+        const double d2 = dv.squaredNorm();
+        if (!(d2 < r * r && d2 > 0)) continue;  // the root only for a touch
+        const double dist = std::sqrt(d2);
+        hits.push_back({q, dv / dist, r - dist, static_cast<int>(ti), feature});
+      }
+      // A sphere on a face also touches that face's edges through its neighbours: keep face
+      // contacts if there are any, else only the deepest edge or vertex contact.
+      if (hits.size() > 1) {
+        const bool any_face = std::any_of(hits.begin(), hits.end(),
+                                          [](const WallHit& h) { return h.feature_kind == 0; });
+        if (any_face) {
+          hits.erase(std::remove_if(hits.begin(), hits.end(),
+                                    [](const WallHit& h) { return h.feature_kind != 0; }),
+                     hits.end());
+        } else {
+          auto deepest = std::max_element(
+              hits.begin(), hits.end(),
+              [](const WallHit& a, const WallHit& c) { return a.overlap < c.overlap; });
+          const WallHit keep = *deepest;
+          hits.assign(1, keep);
         }
       }
-      for (const Hit& h : hits) touch(h);
+      for (const WallHit& h : hits) touch(h);
+    }
+  }
+}
+
+void World::wall_pass_serial() {
+  if (wall_sinks_.empty()) wall_sinks_.resize(1);
+  WallSink& s = wall_sinks_[0];
+  start_wall_pass(s);
+  for (size_t wi = 0; wi < walls_.size(); ++wi) {
+    if (wall_views_[wi].on) wall_contacts(wi, 0, wall_views_[wi].count, 1, 0, s);
+    s.wall_end.push_back(s.done.size());
+  }
+  finish_walls(1);
+}
+
+void World::finish_walls(size_t passes) {
+  // The sums in the order of one pass: wall by wall, and in each the passes in turn (the ranges
+  // hold the list's stretches in order); new contacts stored, and the order list for the next
+  // step.
+  const bool energy = energy_step();
+  wall_order_next_.clear();
+  wall_order_start_.assign(walls_.size() * passes, 0);
+  size_t touched = 0;
+  for (size_t p = 0; p < passes; ++p)
+    touched += wall_sinks_[p].touched, contacts_this_step_ += wall_sinks_[p].done.size();
+  for (size_t wi = 0; wi < walls_.size(); ++wi) {
+    Wall& w = walls_[wi];
+    for (size_t p = 0; p < passes; ++p) {
+      WallSink& s = wall_sinks_[p];
+      wall_order_start_[wi * passes + p] = wall_order_next_.size();
+      for (size_t d = wi == 0 ? 0 : s.wall_end[wi - 1]; d < s.wall_end[wi]; ++d) {
+        WallDone& x = s.done[d];
+        if (!x.contact) {
+          WallContact& c = wall_history_[x.key];
+          c.history = std::move(s.fresh[x.fresh_index]);
+          c.step = steps_;
+          x.contact = &c;
+        }
+        wall_order_next_.push_back({x.key, x.contact});
+        w.force_N -= x.force;
+        if (energy) wall_elastic_J_ += x.elastic_J;
+        work_in_J_ += x.work_J;
+      }
     }
   }
   // Contacts that ended this step lose their history (when every stored one was touched, none
@@ -1331,6 +1439,7 @@ void World::add_wall_contacts() {
   // Every contact of this step is in the map still (those erased were not touched).
   std::swap(wall_order_, wall_order_next_);
   wall_order_owner_ = this;
+  wall_order_passes_ = passes;
 }
 
 namespace {
@@ -1676,6 +1785,7 @@ void World::load_state(const State& s) {
   }
   wall_history_.clear();
   wall_order_.clear();
+  wall_order_passes_ = 0;
   for (const auto& [k, v] : s.wall_history) wall_history_[k] = WallContact{v, steps_};
 }
 

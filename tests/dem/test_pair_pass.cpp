@@ -226,3 +226,83 @@ TEST(PairPass, ClosingEachStepInTheNextStepsPassChangesNoBit) {
     expect_identical(stepped, advanced);
   }
 }
+
+TEST(PairPass, WallContactsFoundByThePairRangesGiveTheOnePassForcesBitForBit) {
+  // Beside the box's planes: a floor of two triangles (a slight slope) and a thin post (a
+  // two-sided cylinder) among the clumps; once the pile has settled, a lid of triangles comes
+  // down onto it (a moving wall has no list, so the contacts are then found in one pass again).
+  // On two threads each range of the pair pass finds its own spheres' wall contacts; the walls'
+  // forces and the work are summed in the one pass's order afterwards, so bodies, wall forces,
+  // energy and stored histories agree bit for bit with one thread.
+  dem::WorldSettings s = testdem::settings(2e-5);
+  s.parallel_min_pairs = 0;
+  s.parallel_min_spheres = 0;
+  s.parallel_min_bodies = 0;
+  s.spatial_min_spheres = 0;
+  auto make = [&](dem::World& w) {
+    build(w, true);
+    const Eigen::Vector3d a(0, 0, 0.004), b(0.062, 0, 0), c(0.062, 0.062, 0), d(0, 0.062, 0.004);
+    dem::Wall floor;
+    floor.kind = dem::Wall::Kind::triangles;
+    floor.triangles = {{a, b, c}, {a, c, d}};
+    floor.friction = 0.4;
+    w.add_wall(floor);
+    dem::Wall post;
+    post.kind = dem::Wall::Kind::cylinder;
+    post.point_m = Eigen::Vector3d(0.0245, 0.0245, 0);
+    post.normal = Eigen::Vector3d::UnitZ();
+    post.radius_m = 0.0015;
+    post.two_sided = true;
+    post.friction = 0.2;
+    w.add_wall(post);
+  };
+  dem::World one(dem::ContactLaw::from_params(law()), s),
+      two(dem::ContactLaw::from_params(law()), s);
+  make(one);
+  make(two);
+  auto expect_same = [&]() {
+    expect_identical(one, two);
+    ASSERT_EQ(one.walls().size(), two.walls().size());
+    for (size_t wi = 0; wi < one.walls().size(); ++wi)
+      EXPECT_TRUE(same_bits(one.walls()[wi].force_N, two.walls()[wi].force_N)) << "wall " << wi;
+    EXPECT_EQ(one.kinetic_energy_J(), two.kinetic_energy_J());
+    const dem::World::State a = one.save_state(), b = two.save_state();
+    EXPECT_FALSE(a.wall_history.empty());
+    EXPECT_EQ(a.wall_history, b.wall_history);
+  };
+  auto run = [&](double t) {
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one.run_until(t);
+    }
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    two.run_until(t);
+  };
+  run(0.15);
+  EXPECT_EQ(one.steps_walls_in_ranges(), 0);
+  EXPECT_GT(two.steps_walls_in_ranges(), two.steps() / 2);  // the ranges found them
+  expect_same();
+  // Every wall but the floor plane (under the triangles) touched the pile, the triangles and
+  // the post too.
+  for (size_t wi = 1; wi < one.walls().size(); ++wi)
+    EXPECT_GT(one.walls()[wi].force_N.norm(), 0) << "wall " << wi;
+  // The lid, 0.2 mm above the pile's top at 0.15 s, coming down at 3 cm/s.
+  double top = 0;
+  for (size_t k = 0; k < one.sphere_count(); ++k)
+    top = std::max(top, one.sphere_position(k).z() + one.sphere_radius(k));
+  const double z = top + 0.0002 + 0.03 * 0.15;
+  dem::Wall lid;
+  lid.kind = dem::Wall::Kind::triangles;
+  lid.triangles = {
+      {Eigen::Vector3d(0, 0, z), Eigen::Vector3d(0.062, 0, z), Eigen::Vector3d(0.062, 0.062, z)},
+      {Eigen::Vector3d(0, 0, z), Eigen::Vector3d(0.062, 0.062, z), Eigen::Vector3d(0, 0.062, z)}};
+  lid.motion.velocity_m_s = Eigen::Vector3d(0, 0, -0.03);
+  lid.start_s = 0.15;
+  one.add_wall(lid);
+  two.add_wall(lid);
+  const int64_t before = two.steps_walls_in_ranges();
+  run(0.21);
+  EXPECT_EQ(two.steps_walls_in_ranges(), before);  // the moving lid: one pass
+  EXPECT_GT(one.walls().back().force_N.norm(), 0);
+  expect_same();
+}

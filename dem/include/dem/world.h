@@ -187,6 +187,8 @@ class World {
   // Steps whose pass over the bodies was made by the threaded pair pass's ranges, each closing
   // and drifting its own bodies (a count for tests and benchmarks: the result is the same).
   int64_t steps_closed_in_ranges() const { return steps_closed_in_ranges_; }
+  // Steps whose wall contacts the pair pass's ranges found, each range its own spheres'.
+  int64_t steps_walls_in_ranges() const { return steps_walls_in_ranges_; }
   // Removes a body (its spheres no longer interact); indices of other bodies are kept.
   void remove_body(int b);
   // Stops a body where it is (no velocity, no spin), as a hand holding it would; the energy
@@ -284,15 +286,15 @@ class World {
     double worst = 0;
     bool finite = true, done = false;
   } ahead_;
-  int64_t steps_closed_in_ranges_ = 0;
+  int64_t steps_closed_in_ranges_ = 0, steps_walls_in_ranges_ = 0;
   // The wall contacts' forces, in the wall pass's order, each added to its accumulator after
   // that accumulator's pairs (the serial pass's order, whichever thread adds it).
   struct WallAdd {
     int kin;
     Eigen::Vector3d force, torque;
   };
-  std::vector<WallAdd> wall_adds_;
-  void add_wall_forces(int acc_begin, int acc_end);
+  // The adds of accumulators [acc_begin, acc_end), in their order.
+  void add_wall_forces(const std::vector<WallAdd>& adds, int acc_begin, int acc_end);
   bool ranges_hold_bodies_ = false;  // every body's slots lie in one range (partition_pairs)
   // Measured balance (as LAMMPS's fix balance does for domains): each range's busy seconds since
   // the ranges were cut, over the cost the model gave it, weighs the accumulators that were in it
@@ -312,7 +314,6 @@ class World {
   bool threaded_bodies() const;
   static size_t threads_allowed();                                   // TBB's current limit
   void load_body(size_t i, const Eigen::Vector3d* omega = nullptr);  // omega: when known
-  void add_wall_contacts();
   Eigen::Vector3d wall_point_velocity(const Wall& w, const Eigen::Vector3d& x) const;
   void wall_pose(const Wall& w, Eigen::Matrix3d& R, Eigen::Vector3d& t) const;
 
@@ -368,7 +369,6 @@ class World {
   // body).
   std::vector<Eigen::Vector3d> slot_force_, slot_torque_;
   double pair_elastic_J_ = 0;  // the pair contacts' springs, on energy-check steps
-  std::vector<std::array<Eigen::Vector3d, 3>> moved_triangles_;  // a moving wall, this step
   struct WallContact {
     std::vector<double> history;
     int64_t step = -1;  // the last step it touched (none yet)
@@ -391,12 +391,64 @@ class World {
     size_t triangles = 0;
     double triangle_checksum = 0;  // of the vertices, so triangles replaced in place are seen
     bool valid = false;
+    // Where each range of the threaded pass begins in spheres (and the end), for the ranges'
+    // cut of split_stamp.
+    std::vector<size_t> range_split;
+    uint64_t split_stamp = 0;
   };
   void build_wall_list(size_t wi);
   bool wall_list_current(size_t wi) const;
   std::vector<WallList> wall_lists_;
   std::vector<char> list_current_;  // wall_list_current, found once a step by compute_forces
   void build_wall_lists();
+  // The wall contacts. Each wall is posed (and its list built) once a step, serially; then its
+  // contacts are found, either all in one pass or each range of the threaded pair pass those of
+  // its own spheres (on the thread that has them in cache). What is summed over many contacts
+  // (a wall's force, the work, the springs' energy) and the store of histories wait until every
+  // contact is found, and are then done in the serial pass's order: the bits are the same
+  // whichever way the contacts were found.
+  struct WallHit {
+    Eigen::Vector3d point, normal;  // normal: from the sphere towards the wall
+    double overlap;
+    int feature_id, feature_kind;  // a triangle's index; 0 its face, 1 an edge, 2 a vertex
+  };
+  struct WallView {  // one wall, as this step's contacts see it
+    bool on = false, moving = false, ask_ahead = false;
+    Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), n0 = Eigen::Vector3d::Zero();
+    const std::vector<std::array<Eigen::Vector3d, 3>>* tris = nullptr;
+    const WallList* list = nullptr;  // null: every sphere is tried
+    size_t count = 0;                // entries: the list's spheres, or every sphere
+  };
+  struct WallDone {  // a contact's share of the sums, and where its history is
+    uint64_t key;
+    WallContact* contact;  // null: a new contact, its history in its pass's fresh[fresh_index]
+    size_t fresh_index;
+    Eigen::Vector3d force;
+    double work_J, elastic_J;
+  };
+  struct WallSink {  // what one pass (all the walls' contacts, or one range's) gathers
+    std::vector<WallHit> hits;
+    std::vector<WallAdd> adds;
+    std::vector<WallDone> done;
+    std::vector<size_t> wall_end;  // done.size() after each wall
+    std::vector<std::vector<double>> fresh;
+    size_t cursor = 0, touched = 0;  // in wall_order_; stored contacts touched
+  };
+  std::vector<WallView> wall_views_;
+  std::vector<std::vector<std::array<Eigen::Vector3d, 3>>> moved_triangles_;  // per wall
+  std::vector<WallSink> wall_sinks_;  // [0] the serial pass's, [r] range r's
+  std::vector<size_t>
+      wall_order_start_;          // per wall and pass: where its contacts are in wall_order_
+  size_t wall_order_passes_ = 0;  // how many passes made wall_order_ (0: not known)
+  uint64_t partition_stamp_ = 0;  // counts the cuts of the threaded pass's ranges
+  void prepare_walls();
+  // Every wall list split by the ranges (false: a present wall has no list, or a list is not in
+  // accumulator order, and the contacts are found in one pass).
+  bool split_walls(int threads);
+  void start_wall_pass(WallSink& s);
+  void wall_contacts(size_t wi, size_t c0, size_t c1, size_t passes, size_t pass, WallSink& s);
+  void wall_pass_serial();
+  void finish_walls(size_t passes);
   double time_ = 0, dt_ = 0, skin_ = 0;
   double time_at_build_ = 0;
   int64_t steps_ = 0;
