@@ -2,12 +2,18 @@
 # The DEM speed benchmark: our solver and LIGGGHTS (Debian package `liggghts`) side by side on the
 # anchor scenarios of ../shared/anchors/dem, on the same cores in one run, for 1 and 2 threads
 # (LIGGGHTS: 1 and 2 MPI ranks; its multisphere clumps run serially only).
-# Usage: bench/dem_vs_liggghts.sh [STEP_FRACTION]   (1 = the anchors' step counts; default 0.1)
+# Usage: [REPEATS=K] bench/dem_vs_liggghts.sh [STEP_FRACTION]
+#   (1 = the anchors' step counts; default 0.1). The machine's speed moves by tens of per cent
+#   within minutes, so each row runs the two engines K times in turn (default 3: ours, theirs,
+#   ours, ...) and prints the median of each, the ratio of the medians and the range of the K
+#   paired ratios.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 anchors="$here/../shared/anchors/dem"
 ours="$here/build/bench/bench_dem"
 frac="${1:-0.1}"
+repeats="${REPEATS:-3}"
+[[ "$repeats" =~ ^[1-9][0-9]*$ ]] || { echo "error: REPEATS=$repeats: not a whole number (e.g. REPEATS=3)"; exit 2; }
 [ -x "$ours" ] || { echo "build first: tools/bootstrap build"; exit 2; }
 for p in liggghts openmpi-bin; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || {
@@ -29,19 +35,32 @@ liggghts_rate() {  # deck steps ranks -> sphere-steps/s from the timed loop of t
   awk '/^Loop time of/ {t=$4; s=$9; a=$12} END {if (t > 0) printf "%.3g", a * s / t}' "$log"
 }
 
-printf "%-8s %-7s %14s %14s %8s\n" scenario threads rockclump liggghts ratio
+median() { tr ' ' '\n' | grep . | sort -g | awk '{v[NR] = $1} END {if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
+printf "%-8s %-7s %14s %14s %8s %14s\n" scenario threads rockclump liggghts ratio "paired ratios"
 for sc in spheres:in.spheres:20000 dense:in.dense:5000 clumps:in.clumps:20000; do
   IFS=: read -r name deck full <<<"$sc"
   steps=$(awk -v f="$frac" -v n="$full" 'BEGIN {s = int(f * n); if (s < 100) s = 100; print s}')
   for t in 1 2; do
-    o=$("$ours" "$name" "$steps" "$t" | sed -E 's/.* ([0-9.e+]+) sphere-steps\/s.*/\1/')
-    if [ "$name" = clumps ] && [ "$t" = 2 ]; then
-      l="n/a"  # LIGGGHTS-PUBLIC multisphere is serial only
-    else
+    os="" ls="" rs=""
+    for ((k = 0; k < repeats; ++k)); do
+      o=$("$ours" "$name" "$steps" "$t" | sed -E 's/.* ([0-9.e+]+) sphere-steps\/s.*/\1/')
+      os="$os $o"
+      if [ "$name" = clumps ] && [ "$t" = 2 ]; then
+        continue  # LIGGGHTS-PUBLIC multisphere is serial only
+      fi
       l=$(liggghts_rate "$deck" "$steps" "$t")
+      ls="$ls $l"
+      rs="$rs $(awk -v a="$o" -v b="$l" 'BEGIN {if (b + 0 > 0) printf "%.3f", a / b}')"
+    done
+    o=$(echo "$os" | median)
+    if [ -z "$ls" ]; then
+      printf "%-8s %-7s %14.3g %14s %8s %14s\n" "$name" "$t" "$o" n/a - -
+      continue
     fi
+    l=$(echo "$ls" | median)
     ratio=$(awk -v a="$o" -v b="$l" 'BEGIN {if (b + 0 > 0) printf "%.2f", a / b; else print "-"}')
-    printf "%-8s %-7s %14s %14s %8s\n" "$name" "$t" "$o" "$l" "$ratio"
+    range=$(echo "$rs" | tr ' ' '\n' | grep . | sort -g | awk 'NR == 1 {lo = $1} {hi = $1} END {printf "%.2f to %.2f", lo, hi}')
+    printf "%-8s %-7s %14.3g %14.3g %8s %14s\n" "$name" "$t" "$o" "$l" "$ratio" "$range"
   done
 done
-echo "(sphere-steps per second; ratio > 1: rockclump is faster)"
+echo "(sphere-steps per second, the median of $repeats runs each; ratio > 1: rockclump is faster)"
