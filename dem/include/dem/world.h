@@ -426,7 +426,9 @@ class World {
     Eigen::Vector3d force;
     double work_J, elastic_J;
   };
-  struct WallSink {  // what one pass (all the walls' contacts, or one range's) gathers
+  // What one pass (all the walls' contacts, or one range's) gathers. (A cache line each: the
+  // ranges' threads write theirs at every contact.)
+  struct alignas(64) WallSink {
     std::vector<WallHit> hits;
     std::vector<WallAdd> adds;
     std::vector<WallDone> done;
