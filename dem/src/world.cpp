@@ -1097,17 +1097,7 @@ bool World::pair_pass_threaded(double kick_s) {
     } busy{std::chrono::steady_clock::now(), busy_s[r]};
     {
       const PairRange& R = ranges_[r];
-      if (walls_in_ranges) {
-        WallSink& s = wall_sinks_[r];
-        start_wall_pass(s);
-        for (size_t wi = 0; wi < walls_.size(); ++wi) {
-          if (wall_views_[wi].on) {
-            const std::vector<size_t>& split = wall_lists_[wi].range_split;
-            wall_contacts(wi, split[r], split[r + 1], threads, r, s);
-          }
-          s.wall_end.push_back(s.done.size());
-        }
-      }
+      if (walls_in_ranges) wall_pass(threads, r);
       for (const size_t c : R.incoming) {  // this range's accumulator is the second
         const PairForce& f = cross_force_[c];
         if (!f.active) continue;
@@ -1146,7 +1136,10 @@ bool World::pair_pass_threaded(double kick_s) {
       parts[r] = A;
     }
   });
-  if (walls_in_ranges) finish_walls(threads), ++steps_walls_in_ranges_;
+  if (walls_in_ranges) {
+    finish_walls(threads);
+    ++steps_walls_in_ranges_;
+  }
   for (int q = 0; q < threads; ++q) range_busy_s_[q] += busy_s[q];
   ++range_steps_;
   // Cut again by the measured rates every so often, the list unchanged, when the ranges differ
@@ -1233,12 +1226,25 @@ bool World::split_walls(int threads) {
   return true;
 }
 
-void World::start_wall_pass(WallSink& s) {
+void World::wall_pass(size_t passes, size_t pass) {
+  WallSink& s = wall_sinks_[pass];
   s.adds.clear();
   s.done.clear();
   s.wall_end.clear();
   s.fresh.clear();
   s.cursor = 0, s.touched = 0;
+  for (size_t wi = 0; wi < walls_.size(); ++wi) {
+    const WallView& v = wall_views_[wi];
+    if (v.on) {
+      if (passes == 1) {
+        wall_contacts(wi, 0, v.count, 1, 0, s);
+      } else {
+        const std::vector<size_t>& split = wall_lists_[wi].range_split;
+        wall_contacts(wi, split[pass], split[pass + 1], passes, pass, s);
+      }
+    }
+    s.wall_end.push_back(s.done.size());
+  }
 }
 
 void World::wall_contacts(size_t wi, size_t c0, size_t c1, size_t passes, size_t pass,
@@ -1392,12 +1398,7 @@ void World::wall_contacts(size_t wi, size_t c0, size_t c1, size_t passes, size_t
 
 void World::wall_pass_serial() {
   if (wall_sinks_.empty()) wall_sinks_.resize(1);
-  WallSink& s = wall_sinks_[0];
-  start_wall_pass(s);
-  for (size_t wi = 0; wi < walls_.size(); ++wi) {
-    if (wall_views_[wi].on) wall_contacts(wi, 0, wall_views_[wi].count, 1, 0, s);
-    s.wall_end.push_back(s.done.size());
-  }
+  wall_pass(1, 0);
   finish_walls(1);
 }
 

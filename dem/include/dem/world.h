@@ -447,7 +447,9 @@ class World {
   // Every wall list split by the ranges (false: a present wall has no list, or a list is not in
   // accumulator order, and the contacts are found in one pass).
   bool split_walls(int threads);
-  void start_wall_pass(WallSink& s);
+  // Pass `pass` of `passes` into wall_sinks_[pass]: every contact (one pass), or range pass's
+  // spheres' (split_walls).
+  void wall_pass(size_t passes, size_t pass);
   void wall_contacts(size_t wi, size_t c0, size_t c1, size_t passes, size_t pass, WallSink& s);
   void wall_pass_serial();
   void finish_walls(size_t passes);
