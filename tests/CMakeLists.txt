@@ -114,7 +114,7 @@ rockclump_test(test_dem
   dem/test_pour_order.cpp)
 # (The packing sample is the experiments' own, in dem's private headers.)
 target_include_directories(test_dem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
-rockclump_test(test_experiments COST 100 dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)
+rockclump_test(test_experiments COST 100 LONG LayeredBed dem/test_experiments.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp)
 target_include_directories(test_experiments PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 target_compile_definitions(test_experiments PRIVATE ROCKCLUMP_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 rockclump_test(test_calibration COST 100 LONG HiddenEffect dem/test_calibration.cpp ${PROJECT_SOURCE_DIR}/tools/src/json_params.cpp

@@ -270,12 +270,17 @@ std::string refusal(const std::string& experiment, const dem::Params& s) {
   return "accepted";
 }
 
-dem::ExperimentResult tunnel(const std::string& bed, double d_mm, int particles, int seeds) {
+dem::ExperimentResult tunnel(const dem::Params& s, int particles, int seeds) {
   dem::ExperimentOptions o;
   o.particles = particles;
   o.seeds = seeds;
-  o.settings = settings({{"bed", bed}, {"method", std::string("tube")}, {"diameter_mm", d_mm}});
+  o.settings = s;
   return dem::run_experiment("tunnel", library(), props(), o);
+}
+
+dem::ExperimentResult tunnel(const std::string& bed, double d_mm, int particles, int seeds) {
+  return tunnel(settings({{"bed", bed}, {"method", std::string("tube")}, {"diameter_mm", d_mm}}),
+                particles, seeds);
 }
 
 }  // namespace
@@ -305,10 +310,36 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
   EXPECT_EQ(
       refusal("tunnel", settings({{"method", std::string("excavation")}, {"diameter_mm", 15.0}})),
       "--set diameter_mm: is for method=tube");
+  EXPECT_EQ(refusal("tunnel", settings({{"middle_layer_mm", 200.0}})),
+            "--set middle_layer_mm: is for bed=layered");
+  EXPECT_EQ(
+      refusal("tunnel", settings({{"bed", std::string("layered")}, {"middle_layer_mm", 20.0}})),
+      "--set middle_layer_mm: must be between 50 and 300");
   EXPECT_EQ(refusal("fill", settings({{"bed", std::string("layered")}})),
             "--set bed: unknown key 'bed'");
   EXPECT_EQ(refusal("compression", settings({{"lever_ratio", 0.0}})),
             "--set lever_ratio: must be between 0.1 and 100");
+}
+
+// The study's finding (sec. 5.1.3): its layered bed kept every 15 mm tunnel fully visible, its
+// real bed mostly closed them. With the study's 100 mm scaled layer (about one scaled clump
+// deep) our layered bed does not show it: clumps of the top layer come down through the
+// scaled layer's voids to the tube and fall in when it goes (docs/experiments.md: 2 of 8 beds
+// fully visible against 4 of 8 real ones, every collapsed clump from the top layer), which is
+// what the study blamed its own collapses on ("an insufficient number of large particles").
+// With the scaled layer 200 mm deep, 8 of 8 were fully visible. The shortest bed, three seeds of
+// each, about 7 CPU minutes (labelled `long`).
+TEST(LayeredBed, WithADeepScaledLayerItKeepsA15mmTunnelFullyVisibleMoreOftenThanTheRealBed) {
+  const auto real = tunnel("real", 15, 1, 3);
+  const auto layered = tunnel(
+      settings(
+          {{"bed", std::string("layered")}, {"diameter_mm", 15.0}, {"middle_layer_mm", 200.0}}),
+      1, 3);
+  EXPECT_GT(layered.scalar("fully_visible"), real.scalar("fully_visible"));
+  EXPECT_GT(layered.scalar("free_fraction"), real.scalar("free_fraction"));
+  EXPECT_GT(layered.scalar("free_fraction"), 0.9);  // every one of the three, on the mean
+  // Few clumps of the top layer reached the tube through the deeper scaled layer.
+  EXPECT_LT(layered.scalar("top_layer_clumps_by_tube"), 5);
 }
 
 TEST(Experiments, ATubeStandingInAScaledBedKeepsItsSpaceFreeUntilItIsWithdrawn) {
@@ -319,4 +350,8 @@ TEST(Experiments, ATubeStandingInAScaledBedKeepsItsSpaceFreeUntilItIsWithdrawn) 
   EXPECT_GT(r.scalar("free_fraction_with_tube"), 0.99);
   EXPECT_LE(r.scalar("free_fraction"), r.scalar("free_fraction_with_tube") + 1e-9);
   EXPECT_GT(r.scalar("bed_clumps"), 8);  // about 3.5 clumps across the 300 mm box, 2 along
+  // Each collapsed clump came from above the tube or beside it: counted once (means over the
+  // seeds).
+  EXPECT_NEAR(r.scalar("collapsed_from_above") + r.scalar("collapsed_from_beside"),
+              r.scalar("collapsed_clumps"), 1e-12);
 }

@@ -48,6 +48,7 @@ struct Setup {
   double diameter_m = 0.030;
   int steps = 6;
   double tube_friction = 0.0;
+  double middle_layer_m = kLayer_m;  // the layered bed's scaled layer
 };
 
 Setup read_setup(const Params& p) {
@@ -58,6 +59,7 @@ Setup read_setup(const Params& p) {
   s.diameter_m = p.number("diameter_mm", 1000 * s.diameter_m) / 1000;
   s.steps = static_cast<int>(p.whole_number("steps", s.steps, 1, 12));
   s.tube_friction = p.number("tube_friction", s.tube_friction);
+  s.middle_layer_m = p.number("middle_layer_mm", 1000 * s.middle_layer_m) / 1000;
   auto bad = [&](const std::string& key, const std::string& what, const std::string& hint) {
     throw DemError(p.where_of(key) + ": " + what, hint);
   };
@@ -78,6 +80,11 @@ Setup read_setup(const Params& p) {
     for (const char* key : {"diameter_mm", "tube_friction"})
       if (p.has(key))
         bad(key, "is for method=tube", "an excavation zone grows by 15 mm a step: set steps");
+  if (p.has("middle_layer_mm") && s.bed != "layered")
+    bad("middle_layer_mm", "is for bed=layered", "the other beds have no middle layer");
+  if (!(s.middle_layer_m >= 0.05 && s.middle_layer_m <= 0.3))
+    bad("middle_layer_mm", "must be between 50 and 300",
+        "the study's is 100, about one scaled clump deep");
   if (s.bed == "layered" && s.axis != "horizontal")
     bad("bed", "the layered bed is for horizontal tunnels", "use bed=annular for vertical ones");
   if (s.bed == "annular" && (s.axis != "vertical" || s.method != "tube"))
@@ -236,9 +243,19 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   // strikes off the clumps whose centres lie above `strike`.
   const double tube_top = tube >= 0 && horizontal ? tube_centre_m + R : 0.0;
   uint64_t layer_seed = seed;
+  // The layer each poured clump belongs to, in pouring order (0: the first or only one), so that
+  // a collapse can be traced to the layer it came from.
+  std::vector<int> layer_of;  // per entry of run.bodies
+  int layers = 0;
   using Spheres = std::vector<std::pair<Eigen::Vector3d, double>>;
   auto layer = [&](double size_scale, double from, double top, double strike, double area_m2,
                    const std::function<bool(const Spheres&)>& allowed) {
+    struct Mark {  // (the clumps poured by this call, however it ends)
+      const Run& run;
+      std::vector<int>& of;
+      int index;
+      ~Mark() { of.resize(run.bodies.size(), index); }
+    } mark{run, layer_of, layers++};
     const double v = v_real * std::pow(size_scale, 3);
     const int count =
         std::max(1, static_cast<int>(std::ceil(1.3 * area_m2 * (top - from) * kSolidFraction / v)));
@@ -302,13 +319,16 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     }
     add_horizontal_tube(z + 0.0005);
     const double h1 = tube_centre_m + R;
-    layer(kScaled, h1, h1 + kLayer_m, h1 + kLayer_m, area, clear_of_tube);
-    layer(1.0, h1 + kLayer_m, h1 + 2 * kLayer_m, h1 + 2 * kLayer_m, area, clear_of_tube);
+    // (The top written h1 + (middle + layer): with the study's 100 mm, h1 + 2 x 100 mm exactly.)
+    const double h2 = h1 + su.middle_layer_m, h3 = h1 + (su.middle_layer_m + kLayer_m);
+    layer(kScaled, h1, h2, h2, area, clear_of_tube);
+    layer(1.0, h2, h3, h3, area, clear_of_tube);
   } else if (su.bed == "layered") {
-    const double h1 = kLayer_m;
+    const double h1 = kLayer_m, h2 = h1 + su.middle_layer_m,
+                 h3 = h1 + (su.middle_layer_m + kLayer_m);
     layer(1.0, 0, h1, h1 - r_eq / 2, area, clear_of_tube);
-    layer(kScaled, h1, h1 + kLayer_m, h1 + kLayer_m, area, clear_of_tube);
-    layer(1.0, h1 + kLayer_m, h1 + 2 * kLayer_m, h1 + 2 * kLayer_m, area, clear_of_tube);
+    layer(kScaled, h1, h2, h2, area, clear_of_tube);
+    layer(1.0, h2, h3, h3, area, clear_of_tube);
   } else {  // annular
     const double annulus = M_PI / 4 * (D_outer * D_outer - d * d);
     layer(kScaled, 0, H, H, annulus, between(R, D_outer / 2));
@@ -335,6 +355,18 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     sec.uc = horizontal ? Ly / 2 : centre.x();
     sec.vc = horizontal ? tube_centre_m : centre.y();
     const double f0 = tunnel_free_fraction(w, sec);
+    // Where each clump is before the tube goes: the height of its centre of mass (a horizontal
+    // tube), and whether it reaches to within a real clump's diameter of the tube's surface.
+    std::vector<double> z_before(w.bodies().size(), 0);
+    std::vector<char> by_tube(w.bodies().size(), 0);
+    for (int b : run.bodies) z_before[b] = w.bodies()[b].x.z();
+    if (horizontal)
+      for (size_t k = 0; k < w.sphere_count(); ++k) {
+        const Eigen::Vector3d x = w.sphere_position(k);
+        const double gap =
+            std::hypot(x.y() - Ly / 2, x.z() - tube_centre_m) - w.sphere_radius(k) - R;
+        if (w.body_active(w.sphere_body(k)) && gap < d_eq) by_tube[w.sphere_body(k)] = 1;
+      }
     if (o.progress) o.progress("withdrawing the tube at t = " + std::to_string(w.time_s()) + " s");
     withdraw(run, tube, horizontal ? Lx + 0.1 : surface_height_m(w) + 0.02);
     if (o.progress) o.progress("tube out at t = " + std::to_string(w.time_s()) + " s");
@@ -359,6 +391,29 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     r.scalars.push_back({"fully_visible", visibility_class(f) == 2});
     r.scalars.push_back({"visible", visibility_class(f) >= 1});
     r.scalars.push_back({"collapsed_clumps", static_cast<double>(fallen.size())});
+    // Where the collapsed clumps came from (docs/experiments.md): for a horizontal tube, from
+    // above its top or beside it (the centre of mass before withdrawal above the tube's top, or
+    // not: a large clump beside the tube can have its centre below the tube's bottom); for the
+    // layered bed, from which layer; and how many clumps of its top layer had come down through
+    // the scaled layer to within a real clump's diameter of the tube before it was withdrawn
+    // (the study blamed its layered bed's collapses on these).
+    std::vector<int> layer_index(w.bodies().size(), 0);
+    for (size_t i = 0; i < run.bodies.size(); ++i) layer_index[run.bodies[i]] = layer_of[i];
+    if (horizontal) {
+      int above = 0;
+      for (int b : fallen) above += z_before[b] > tube_centre_m + R;
+      r.scalars.push_back({"collapsed_from_above", above});
+      r.scalars.push_back({"collapsed_from_beside", static_cast<double>(fallen.size() - above)});
+    }
+    if (su.bed == "layered") {
+      static const char* names[] = {"bottom", "middle", "top"};
+      int from[3] = {0, 0, 0}, top_by_tube = 0;
+      for (int b : fallen) ++from[layer_index[b]];
+      for (int b : run.bodies) top_by_tube += by_tube[b] && layer_index[b] == 2;
+      for (int k = 0; k < 3; ++k)
+        r.scalars.push_back({std::string("collapsed_") + names[k] + "_layer", from[k]});
+      r.scalars.push_back({"top_layer_clumps_by_tube", top_by_tube});
+    }
     r.scalars.push_back({"free_fraction_cleared", fc});
     r.scalars.push_back({"visibility_cleared", visibility_class(fc)});
     r.scalars.push_back({"fully_visible_cleared", visibility_class(fc) == 2});
