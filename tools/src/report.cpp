@@ -370,10 +370,13 @@ std::string tunnels_section(const fs::path& out, const nlohmann::json& ex) {
        "as in the lab, before the tunnel is judged again (docs/experiments.md). The beds are "
        "shortened along the tunnel, so they are easier to see through than the study's; the "
        "study found the real bed mostly at zero visibility and every 15 mm tunnel under a "
-       "scaled layer fully visible, over five beds each. One bed each here.</p>\n"
+       "scaled layer fully visible, over five beds each. One bed each here. In a layered bed, "
+       "those from the top layer came down through the scaled layer before the tube was "
+       "withdrawn (the study's own reading of its collapses; docs/experiments.md has a deeper "
+       "scaled layer that keeps them out).</p>\n"
        "<table id='tunnels'><tr><th>tunnel</th><th>bed length (m)</th><th>with the tube</th>"
-       "<th>free fraction</th><th>visibility</th><th>collapsed clumps</th><th>after clearing</th>"
-       "</tr>\n";
+       "<th>free fraction</th><th>visibility</th><th>collapsed clumps</th>"
+       "<th>of them from the top layer</th><th>after clearing</th></tr>\n";
   static const char* kClass[] = {"zero", "partial", "full"};
   std::vector<std::vector<std::string>> rows;
   for (auto t = ex["tunnels"].begin(); t != ex["tunnels"].end(); ++t) {
@@ -383,17 +386,21 @@ std::string tunnels_section(const fs::path& out, const nlohmann::json& ex) {
       << cell(ex, "experiments.json", p + "free_fraction_with_tube")
       << cell(ex, "experiments.json", p + "free_fraction") << "<td>" << kClass[cls % 3] << "</td>"
       << cell(ex, "experiments.json", p + "collapsed_clumps")
+      << (t.value().contains("collapsed_top_layer")
+              ? cell(ex, "experiments.json", p + "collapsed_top_layer")
+              : std::string("<td></td>"))
       << cell(ex, "experiments.json", p + "free_fraction_cleared") << "</tr>\n";
     auto value = [&](const char* k) {
       return t.value().contains(k) ? num_or_empty(t.value().at(k)) : std::string();
     };
     rows.push_back({t.key(), value("box_length_m"), value("free_fraction"), kClass[cls % 3],
-                    value("collapsed_clumps"), value("free_fraction_cleared")});
+                    value("collapsed_clumps"), value("collapsed_top_layer"),
+                    value("free_fraction_cleared")});
   }
   h << "</table>\n";
   write_csv(out / "tunnels.csv",
             {"tunnel", "bed_length_m", "free_fraction", "visibility", "collapsed_clumps",
-             "free_fraction_cleared"},
+             "collapsed_top_layer", "free_fraction_cleared"},
             rows);
   if (ex.contains("tunnel_pictures")) {
     h << "<div class='row'>";
