@@ -6,11 +6,12 @@
 # the default rocks), so they are easier to see through than the study's 300 mm. A benchmark,
 # not a test: a real or layered bed takes 3 to 5 minutes on one core, a scaled one seconds.
 # Usage: bench/bench_tunnels.sh [LIBRARY.json]   (SEEDS=5 BEDS="real scaled layered"
-#        DIAMETERS="15 30 60" PARTICLES=1 TUBE_FRICTION=0 in the environment)
+#        DIAMETERS="15 30 60" PARTICLES=1 TUBE_FRICTION=0 MIDDLE_LAYER_MM=100 in the
+#        environment; MIDDLE_LAYER_MM is the layered bed's scaled layer, the study's 100 mm)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "${1:-}"
 SEEDS="${SEEDS:-5}" BEDS="${BEDS:-real scaled layered}" DIAMETERS="${DIAMETERS:-15 30 60}"
-PARTICLES="${PARTICLES:-1}" TUBE_FRICTION="${TUBE_FRICTION:-0}"
+PARTICLES="${PARTICLES:-1}" TUBE_FRICTION="${TUBE_FRICTION:-0}" MIDDLE_LAYER_MM="${MIDDLE_LAYER_MM:-100}"
 declare -A study=([real]="mostly zero; some stable once cleared" [scaled]="partial, 1-2 full; zero for 30, 60"
   [layered]="15 mm all full; most full or partial")
 printf "%-8s %4s %6s %9s %9s %9s %9s %8s\n" bed mm seeds free full full_clr collapsed "wall s"
@@ -18,9 +19,11 @@ for bed in $BEDS; do
   for d in $DIAMETERS; do
     start=$(date +%s)
     j="$work/$bed-$d.json"
+    middle=()
+    [ "$bed" = layered ] && middle=(--set middle_layer_mm="$MIDDLE_LAYER_MM")
     "$exe" experiment tunnel --library "$lib" --props "$props" --particles "$PARTICLES" \
       --seeds "$SEEDS" --set bed="$bed" --set diameter_mm="$d" \
-      --set tube_friction="$TUBE_FRICTION" --json >"$j" 2>/dev/null ||
+      --set tube_friction="$TUBE_FRICTION" "${middle[@]}" --json >"$j" 2>/dev/null ||
       { echo "$bed $d failed" >&2; continue; }
     python3 - "$j" "$bed" "$d" "$SEEDS" "$(($(date +%s) - start))" <<'PY'
 import json, sys
