@@ -328,7 +328,7 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
 // fully visible against 4 of 8 real ones, every collapsed clump from the top layer), which is
 // what the study blamed its own collapses on ("an insufficient number of large particles").
 // With the scaled layer 200 mm deep, 8 of 8 were fully visible. The shortest bed, three seeds of
-// each, about 7 CPU minutes (labelled `long`).
+// each, 570 s in the suite on two cores (labelled `long`).
 TEST(LayeredBed, WithADeepScaledLayerItKeepsA15mmTunnelFullyVisibleMoreOftenThanTheRealBed) {
   const auto real = tunnel("real", 15, 1, 3);
   const auto layered = tunnel(
