@@ -327,7 +327,8 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
 // scaled layer's voids to the tube and fall in when it goes (docs/experiments.md: 2 of 8 beds
 // fully visible against 4 of 8 real ones, every collapsed clump from the top layer), which is
 // what the study blamed its own collapses on ("an insufficient number of large particles").
-// With the scaled layer 200 mm deep, 8 of 8 were fully visible. The shortest bed, three seeds of
+// With the scaled layer 200 mm deep, 8 of 8 were fully visible (in this, the shortest bed; at
+// full size, where 8.5 top-layer clumps a bed still reached the tube, 2 of 4). Three seeds of
 // each, 570 s in the suite on two cores (labelled `long`).
 TEST(LayeredBed, WithADeepScaledLayerItKeepsA15mmTunnelFullyVisibleMoreOftenThanTheRealBed) {
   const auto real = tunnel("real", 15, 1, 3);
