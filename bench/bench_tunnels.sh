@@ -14,7 +14,8 @@ SEEDS="${SEEDS:-5}" BEDS="${BEDS:-real scaled layered}" DIAMETERS="${DIAMETERS:-
 PARTICLES="${PARTICLES:-1}" TUBE_FRICTION="${TUBE_FRICTION:-0}" MIDDLE_LAYER_MM="${MIDDLE_LAYER_MM:-100}"
 declare -A study=([real]="mostly zero; some stable once cleared" [scaled]="partial, 1-2 full; zero for 30, 60"
   [layered]="15 mm all full; most full or partial")
-printf "%-8s %4s %6s %9s %9s %9s %9s %8s\n" bed mm seeds free full full_clr collapsed "wall s"
+printf "%-8s %4s %6s %9s %9s %9s %9s %9s %8s\n" bed mm seeds free full full_clr collapsed top_layer \
+  "wall s"
 for bed in $BEDS; do
   for d in $DIAMETERS; do
     start=$(date +%s)
@@ -28,12 +29,14 @@ for bed in $BEDS; do
     python3 - "$j" "$bed" "$d" "$SEEDS" "$(($(date +%s) - start))" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
-print("%-8s %4s %6s %5.2f+-%-4.2f %9.2f %9.2f %9.1f %8s" % (sys.argv[2], sys.argv[3], sys.argv[4],
+top = "%.1f" % d["collapsed_top_layer"] if "collapsed_top_layer" in d else "-"
+print("%-8s %4s %6s %5.2f+-%-4.2f %9.2f %9.2f %9.1f %9s %8s" % (sys.argv[2], sys.argv[3], sys.argv[4],
       d["free_fraction"], d.get("free_fraction_spread", 0), d["fully_visible"],
-      d["fully_visible_cleared"], d["collapsed_clumps"], sys.argv[5]))
+      d["fully_visible_cleared"], d["collapsed_clumps"], top, sys.argv[5]))
 PY
   done
   echo "         study: ${study[$bed]}"
 done
 echo "free: mean free fraction +- spread over the seeds; full, full_clr: fraction of beds fully"
-echo "visible before and after clearing; collapsed: mean clumps in the tunnel's space."
+echo "visible before and after clearing; collapsed: mean clumps in the tunnel's space;"
+echo "top_layer: of them from the layered bed's top layer."
