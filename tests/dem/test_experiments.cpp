@@ -329,8 +329,8 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
 // what the study blamed its own collapses on ("an insufficient number of large particles").
 // With the scaled layer 200 mm deep, 8 of 8 were fully visible (in this, the shortest bed; at
 // full size, where the one pour fills that layer less and 8.5 top-layer clumps a bed still
-// reached the tube, 2 of 4). Three seeds of
-// each, 570 s in the suite on two cores (labelled `long`).
+// reached the tube, 2 of 4). Three seeds of each, 570 s in the suite on two cores (labelled
+// `long`).
 TEST(LayeredBed, WithADeepScaledLayerItKeepsA15mmTunnelFullyVisibleMoreOftenThanTheRealBed) {
   const auto real = tunnel("real", 15, 1, 3);
   const auto layered = tunnel(
