@@ -339,7 +339,7 @@ TEST(LayeredBed, WithADeepScaledLayerItKeepsA15mmTunnelFullyVisibleMoreOftenThan
       1, 3);
   EXPECT_GT(layered.scalar("fully_visible"), real.scalar("fully_visible"));
   EXPECT_GT(layered.scalar("free_fraction"), real.scalar("free_fraction"));
-  EXPECT_GT(layered.scalar("free_fraction"), 0.9);  // every one of the three, on the mean
+  EXPECT_GT(layered.scalar("free_fraction"), 0.9);  // the mean of the three beds
   // Few clumps of the top layer reached the tube through the deeper scaled layer.
   EXPECT_LT(layered.scalar("top_layer_clumps_by_tube"), 5);
 }

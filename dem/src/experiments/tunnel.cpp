@@ -250,12 +250,6 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   using Spheres = std::vector<std::pair<Eigen::Vector3d, double>>;
   auto layer = [&](double size_scale, double from, double top, double strike, double area_m2,
                    const std::function<bool(const Spheres&)>& allowed) {
-    struct Mark {  // (the clumps poured by this call, however it ends)
-      const Run& run;
-      std::vector<int>& of;
-      int index;
-      ~Mark() { of.resize(run.bodies.size(), index); }
-    } mark{run, layer_of, layers++};
     const double v = v_real * std::pow(size_scale, 3);
     const int count =
         std::max(1, static_cast<int>(std::ceil(1.3 * area_m2 * (top - from) * kSolidFraction / v)));
@@ -284,6 +278,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     settle(run, 2.0 + 2.0 * std::sqrt(area_m2 / (W * W)), 0.02);
     strike_off(run, strike);
     settle(run, 0.3, 0.02);
+    layer_of.resize(run.bodies.size(), layers++);
     if (o.progress)
       o.progress("layer x" + std::to_string(size_scale).substr(0, 3) + " to " +
                  std::to_string(top) + " m: " + std::to_string(active_count(run)) + " clumps");
@@ -356,11 +351,12 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     sec.vc = horizontal ? tube_centre_m : centre.y();
     const double f0 = tunnel_free_fraction(w, sec);
     // Where each clump is before the tube goes: the height of its centre of mass (a horizontal
-    // tube), and whether it reaches to within a real clump's diameter of the tube's surface.
+    // tube), and (the layered bed) whether it reaches to within a real clump's diameter of the
+    // tube's surface.
     std::vector<double> z_before(w.bodies().size(), 0);
     std::vector<char> by_tube(w.bodies().size(), 0);
     for (int b : run.bodies) z_before[b] = w.bodies()[b].x.z();
-    if (horizontal)
+    if (su.bed == "layered")
       for (size_t k = 0; k < w.sphere_count(); ++k) {
         const Eigen::Vector3d x = w.sphere_position(k);
         const double gap =
@@ -397,8 +393,6 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     // layered bed, from which layer; and how many clumps of its top layer had come down through
     // the scaled layer to within a real clump's diameter of the tube before it was withdrawn
     // (the study blamed its layered bed's collapses on these).
-    std::vector<int> layer_index(w.bodies().size(), 0);
-    for (size_t i = 0; i < run.bodies.size(); ++i) layer_index[run.bodies[i]] = layer_of[i];
     if (horizontal) {
       int above = 0;
       for (int b : fallen) above += z_before[b] > tube_centre_m + R;
@@ -406,6 +400,8 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
       r.scalars.push_back({"collapsed_from_beside", static_cast<double>(fallen.size() - above)});
     }
     if (su.bed == "layered") {
+      std::vector<int> layer_index(w.bodies().size(), 0);
+      for (size_t i = 0; i < run.bodies.size(); ++i) layer_index[run.bodies[i]] = layer_of[i];
       static const char* names[] = {"bottom", "middle", "top"};
       int from[3] = {0, 0, 0}, top_by_tube = 0;
       for (int b : fallen) ++from[layer_index[b]];
