@@ -240,7 +240,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   };
 
   // Pours clumps of one size up to about height `top` (counted from their volume), settles and
-  // strikes off the clumps whose centres lie above `strike`.
+  // strikes off the clumps whose centres lie above `strike` (none when it is infinite).
   const double tube_top = tube >= 0 && horizontal ? tube_centre_m + R : 0.0;
   uint64_t layer_seed = seed;
   // The layer each poured clump belongs to, in pouring order (0: the first or only one), so that
@@ -248,8 +248,8 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   std::vector<int> layer_of;  // per entry of run.bodies
   int layers = 0;
   using Spheres = std::vector<std::pair<Eigen::Vector3d, double>>;
-  auto layer = [&](double size_scale, double from, double top, double strike, double area_m2,
-                   const std::function<bool(const Spheres&)>& allowed) {
+  auto lift = [&](double size_scale, double from, double top, double strike, double area_m2,
+                  const std::function<bool(const Spheres&)>& allowed) {
     const double v = v_real * std::pow(size_scale, 3);
     const int count =
         std::max(1, static_cast<int>(std::ceil(1.3 * area_m2 * (top - from) * kSolidFraction / v)));
@@ -276,12 +276,30 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
       o.progress("poured " + std::to_string(active_count(run)) +
                  " clumps by t = " + std::to_string(w.time_s()) + " s");
     settle(run, 2.0 + 2.0 * std::sqrt(area_m2 / (W * W)), 0.02);
-    strike_off(run, strike);
-    settle(run, 0.3, 0.02);
-    layer_of.resize(run.bodies.size(), layers++);
+    if (std::isfinite(strike)) {
+      strike_off(run, strike);
+      settle(run, 0.3, 0.02);
+    }
     if (o.progress)
       o.progress("layer x" + std::to_string(size_scale).substr(0, 3) + " to " +
                  std::to_string(top) + " m: " + std::to_string(active_count(run)) + " clumps");
+  };
+  // A layer of clumps in lifts no deeper than the study's layers (100 mm), each lowered onto the
+  // last and only the last struck off: a scaled layer lowered in one pour from a region four mean
+  // radii high fills no deeper than that region reaches (a 200 mm layer poured at once reached 263
+  // to 294 mm from the floor against about 309 at full size). One lift is one pour as before.
+  auto layer = [&](double size_scale, double from, double top, double strike, double area_m2,
+                   const std::function<bool(const Spheres&)>& allowed) {
+    const int lifts = size_scale > 1 && from > 0
+                          ? std::max(1, static_cast<int>(std::ceil((top - from) / kLayer_m - 1e-9)))
+                          : 1;
+    for (int j = 0; j < lifts; ++j) {
+      const bool last = j + 1 == lifts;
+      lift(size_scale, from + (top - from) * j / lifts,
+           last ? top : from + (top - from) * (j + 1) / lifts, last ? strike : INFINITY, area_m2,
+           allowed);
+    }
+    layer_of.resize(run.bodies.size(), layers++);
   };
   const double area = Lx * Ly;
   // Every sphere between radii a and b of the vertical axis (2 mm clear).
