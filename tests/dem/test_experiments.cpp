@@ -96,19 +96,23 @@ TEST(Experiments, TheAngleOfReposeRisesWithFriction) {
   EXPECT_GT(high, low + 4) << low << " " << high;
 }
 
-TEST(Experiments, DoublingTheContactStiffnessRaisesTheBulkStiffnessBySomewhatLessThanTwice) {
-  // Doubling kn doubles the elastic part of the bulk stiffness; the rearrangements under each
-  // load step do not scale, so the ratio is somewhat below 2 (measured over ten seeds: 170 +- 22
-  // and 276 +- 27 kN/m, a ratio of 1.6 +- 0.3). A sample of 60 clumps carries the lid on a
-  // handful of them, so one packing's stiffness scatters by about a third: the means of eight
-  // seeds are compared, against a band wide enough for their own scatter (about 0.3).
+TEST(Experiments, TheBulkStiffnessRisesNearlyInProportionToKnOverAnEightfoldRange) {
+  // The study found the bulk stiffness linear in the particle stiffness (0.17 to 9 MN/m). With
+  // linear springs and a contact network that did not change, it would be proportional to kn
+  // (log slope 1); the rearrangements under each load step do not scale with kn and take some
+  // of it off. A sample of 60 clumps carries the lid on a handful of them, so one packing's
+  // stiffness scatters by 30 to 50 % from seed to seed: the means of eight seeds at each end of
+  // an eightfold range are compared, which fixes the log slope to about 0.08 (one standard
+  // error). Measured on 2026-12-24 (eight seeds each, kN/m): 65 at kn = 0.155 MN/m, 93 at 0.31,
+  // 160 at 0.62, 354 at 1.24, 753 at 2.48; a log slope of 0.82 from 0.155 to 1.24.
   const auto r1 =
-      run("compression", props({{"contact.kn_N_m", 6.2e5}, {"contact.ks_N_m", 6.2e5}}), 60, 8);
+      run("compression", props({{"contact.kn_N_m", 1.55e5}, {"contact.ks_N_m", 1.55e5}}), 60, 8);
   const auto r2 =
       run("compression", props({{"contact.kn_N_m", 1.24e6}, {"contact.ks_N_m", 1.24e6}}), 60, 8);
   const double k1 = r1.scalar("bulk_stiffness_N_m"), k2 = r2.scalar("bulk_stiffness_N_m");
-  EXPECT_GT(k2 / k1, 1.25) << k1 << " " << k2;
-  EXPECT_LT(k2 / k1, 2.8) << k1 << " " << k2;
+  const double log_slope = std::log(k2 / k1) / std::log(8.0);
+  EXPECT_GT(log_slope, 0.6) << k1 << " " << k2;
+  EXPECT_LT(log_slope, 1.1) << k1 << " " << k2;
 }
 
 TEST(Experiments, TheSlidingTesterReturnsTheWallFrictionItWasGivenWithinFivePercent) {
