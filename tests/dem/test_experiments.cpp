@@ -328,13 +328,14 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
 // The study's finding (sec. 5.1.3): its layered bed kept every 15 mm tunnel fully visible, its
 // real bed mostly closed them. With the study's 100 mm scaled layer (about one scaled clump
 // deep) our layered bed does not show it: clumps of the top layer come down through the
-// scaled layer's voids to the tube and fall in when it goes (docs/experiments.md: 2 of 8 beds
-// fully visible against 4 of 8 real ones, every collapsed clump from the top layer), which is
-// what the study blamed its own collapses on ("an insufficient number of large particles").
-// With the scaled layer 200 mm deep, 8 of 8 were fully visible (in this, the shortest bed; at
-// full size, where the one pour fills that layer less and 8.5 top-layer clumps a bed still
-// reached the tube, 2 of 4). Three seeds of each, 570 s in the suite on two cores (labelled
-// `long`).
+// scaled layer's voids to the tube and fall in when it goes, which is what the study blamed its
+// own collapses on ("an insufficient number of large particles"). With a deeper scaled layer,
+// lowered in lifts, they no longer reach the tube. At full size (docs/experiments.md) a 300 mm
+// layer kept 7 of 8 tunnels fully visible against 0 of 8 real beds; a full-size bed takes 2 to 6
+// minutes, too long for the suite. This is the shortest bed (178 mm along the tunnel) with a
+// 200 mm layer, where over eight seeds the difference is smaller (6 of 8 fully visible against
+// 4 of 8, free fractions 0.83 and 0.69): three seeds of each, a check that the model still shows
+// the mechanism, not a measure of the effect. 570 s in the suite on two cores (labelled `long`).
 TEST(LayeredBed, WithADeepScaledLayerItKeepsA15mmTunnelFullyVisibleMoreOftenThanTheRealBed) {
   const auto real = tunnel("real", 15, 1, 3);
   const auto layered = tunnel(
