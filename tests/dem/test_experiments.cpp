@@ -101,10 +101,10 @@ TEST(Experiments, TheBulkStiffnessRisesNearlyInProportionToKnOverAnEightfoldRang
   // linear springs and a contact network that did not change, it would be proportional to kn
   // (log slope 1); the rearrangements under each load step do not scale with kn and take some
   // of it off. A sample of 60 clumps carries the lid on a handful of them, so one packing's
-  // stiffness scatters by 30 to 50 % from seed to seed: the means of eight seeds at each end of
+  // stiffness scatters by 30 to 54 % from seed to seed: the means of eight seeds at each end of
   // an eightfold range are compared, which fixes the log slope to about 0.08 (one standard
   // error). Measured on 2026-12-24 (eight seeds each, kN/m): 65 at kn = 0.155 MN/m, 93 at 0.31,
-  // 160 at 0.62, 354 at 1.24, 753 at 2.48; a log slope of 0.82 from 0.155 to 1.24.
+  // 160 at 0.62, 354 at 1.24, 753 at 2.48; a log slope of 0.81 from 0.155 to 1.24.
   const auto r1 =
       run("compression", props({{"contact.kn_N_m", 1.55e5}, {"contact.ks_N_m", 1.55e5}}), 60, 8);
   const auto r2 =

@@ -248,6 +248,9 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   std::vector<int> layer_of;  // per entry of run.bodies
   int layers = 0;
   using Spheres = std::vector<std::pair<Eigen::Vector3d, double>>;
+  // Large clumps onto a bed of real ones are lowered from rest, not poured (below), and so
+  // come in lifts.
+  const auto lowered = [](double size_scale, double from) { return size_scale > 1 && from > 0; };
   auto lift = [&](double size_scale, double from, double top, double strike, double area_m2,
                   const std::function<bool(const Spheres&)>& allowed) {
     const double v = v_real * std::pow(size_scale, 3);
@@ -259,7 +262,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     double z0 = std::max(top, tube_top) + rb + 0.05;
     double height = std::max(4 * rb, 1.5 * W);
     PourShape shape{size_scale, true, allowed};
-    if (size_scale > 1 && from > 0) {
+    if (lowered(size_scale, from)) {
       // Large clumps onto a bed of real ones are lowered, not poured from high up: the contact
       // stiffness is the real clumps', and a scaled clump (3.2^3 times the mass) landing at
       // speed v sinks about v sqrt(m / kn) into a real sphere: 4 mm of a 5 mm sphere from half
@@ -290,7 +293,7 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   // to 294 mm from the floor against about 309 at full size). One lift is one pour as before.
   auto layer = [&](double size_scale, double from, double top, double strike, double area_m2,
                    const std::function<bool(const Spheres&)>& allowed) {
-    const int lifts = size_scale > 1 && from > 0
+    const int lifts = lowered(size_scale, from)
                           ? std::max(1, static_cast<int>(std::ceil((top - from) / kLayer_m - 1e-9)))
                           : 1;
     for (int j = 0; j < lifts; ++j) {
