@@ -866,7 +866,20 @@ inline World::SlotKin World::slot_kin(const SlotConst& c) const {
   return {b.x, b.v, isotropic_omega(b)};
 }
 
-void World::pair_contact(size_t n, PairForce& out) {
+void World::throw_pair_overlap(const Pair& p, double overlap_m, double r_min_m) const {
+  std::ostringstream m;
+  m << "overlap of " << 100 * overlap_m / r_min_m << " % of a sphere's radius between body "
+    << body_id_[sphere_body_[p.i]] << " and body " << body_id_[sphere_body_[p.j]]
+    << " at t = " << time_ << " s";
+  throw overlap_error(p.i, m.str(),
+                      "the time step is too large for the stiffness, the "
+                      "bodies were created overlapping, or a wall moves too "
+                      "fast");
+}
+
+[[gnu::always_inline]] inline void World::pair_geometry(size_t n, ContactInput& in,
+                                                        Eigen::Vector3d& arm_i,
+                                                        Eigen::Vector3d& arm_j) {
   const Pair& p = pairs_[n];
   const SlotConst &Ac = slot_const_[p.a], &Bc = slot_const_[p.b];
   const SlotKin A = slot_kin(Ac), B = slot_kin(Bc);
@@ -875,32 +888,26 @@ void World::pair_contact(size_t n, PairForce& out) {
   const Eigen::Vector3d xb = spatial_slots_ ? Eigen::Vector3d(slot_x_[p.b].head<3>()) : pos_[p.j];
   const Eigen::Vector3d d = xb - xa;
   const double sum = Ac.r + Bc.r;
-  double* hist = pair_history_.data() + n * law_.history_size();
   const double dist = d.norm();
-  ContactInput in;
   in.overlap_m = sum - dist;
-  if (in.overlap_m > settings_.max_overlap_fraction * std::min(Ac.r, Bc.r)) {
-    std::ostringstream m;
-    m << "overlap of " << 100 * in.overlap_m / std::min(Ac.r, Bc.r)
-      << " % of a sphere's radius between body " << body_id_[sphere_body_[p.i]] << " and body "
-      << body_id_[sphere_body_[p.j]] << " at t = " << time_ << " s";
-    throw overlap_error(p.i, m.str(),
-                        "the time step is too large for the stiffness, the "
-                        "bodies were created overlapping, or a wall moves too "
-                        "fast");
-  }
+  if (in.overlap_m > settings_.max_overlap_fraction * std::min(Ac.r, Bc.r))
+    throw_pair_overlap(p, in.overlap_m, std::min(Ac.r, Bc.r));
   in.normal = d * (1.0 / dist);
   in.radius_eff_m = Ac.r * Bc.r / sum;
   in.mass_eff_kg =
       1.0 / (Ac.inv_mass_per_kg + Bc.inv_mass_per_kg);  // a body with prescribed motion: 0
   // The contact point, midway through the overlap, from each body's centre of mass.
   const Eigen::Vector3d rc = in.normal * (Ac.r - 0.5 * in.overlap_m);
-  const Eigen::Vector3d arm_i = (xa - A.xb) + rc, arm_j = (xb - B.xb) + (rc - d);
+  arm_i = (xa - A.xb) + rc, arm_j = (xb - B.xb) + (rc - d);
   in.v_rel = (A.v + A.w.cross(arm_i)) - (B.v + B.w.cross(arm_j));
   in.w_rel = A.w - B.w;
   in.friction = law_.particle_friction();
   in.dt_s = dt_;
-  const ContactLaw::Result r = law_.evaluate(in, hist);
+}
+
+inline void World::pair_result(const ContactInput& in, const ContactLaw::Result& r,
+                               const Eigen::Vector3d& arm_i, const Eigen::Vector3d& arm_j,
+                               PairForce& out) const {
   out.force = r.force_N;
   out.torque_i = arm_i.cross(r.force_N) + r.torque_Nm;
   out.torque_j = arm_j.cross(r.force_N) + r.torque_Nm;
@@ -909,23 +916,51 @@ void World::pair_contact(size_t n, PairForce& out) {
   out.active = true;
 }
 
+void World::pair_contact(size_t n, PairForce& out) {
+  ContactInput in;
+  Eigen::Vector3d arm_i, arm_j;
+  pair_geometry(n, in, arm_i, arm_j);
+  const ContactLaw::Result r = law_.evaluate(in, pair_history_.data() + n * law_.history_size());
+  pair_result(in, r, arm_i, arm_j, out);
+}
+
+void World::pair_contacts(const size_t* list, size_t count, PairForce* out) {
+  // In three loops, each over the batch: the geometry, the law (one call for the batch, its
+  // kernel inlined in its loop) and the results. A contact is a long chain of dependent
+  // operations; contacts in a loop of their own overlap where one call each kept them apart.
+  // Each contact's arithmetic is the one of pair_contact, so the forces are the same to the bit.
+  ContactInput in[kContactBatch];
+  double* hist[kContactBatch];
+  Eigen::Vector3d arm_i[kContactBatch], arm_j[kContactBatch];
+  ContactLaw::Result r[kContactBatch];
+  const int H = law_.history_size();
+  for (size_t k = 0; k < count; ++k) {
+    pair_geometry(list[k], in[k], arm_i[k], arm_j[k]);
+    hist[k] = pair_history_.data() + list[k] * H;
+  }
+  law_.evaluate_batch(in, hist, count, r);
+  for (size_t k = 0; k < count; ++k) pair_result(in[k], r[k], arm_i[k], arm_j[k], out[k]);
+}
+
 void World::pair_pass_serial() {
   // Each contact's result goes straight into its two slots, in pair order.
-  PairForce f;
+  PairForce f[kContactBatch];
   size_t touching[kPairChunk];
   for (size_t n0 = 0; n0 < pairs_.size(); n0 += kPairChunk) {
     const size_t count = touching_pairs(n0, std::min(n0 + kPairChunk, pairs_.size()), touching);
-    for (size_t c = 0; c < count; ++c) {
-      const size_t n = touching[c];
-      const Pair& p = pairs_[n];
-      pair_contact(n, f);
-      ++contacts_this_step_;
-      const int ia = slot_const_[p.a].kin, ib = slot_const_[p.b].kin;
-      slot_force_[ia] += f.force;
-      slot_force_[ib] -= f.force;
-      slot_torque_[ia] += f.torque_i;
-      slot_torque_[ib] -= f.torque_j;
-      pair_elastic_J_ += f.elastic_J;
+    for (size_t b0 = 0; b0 < count; b0 += kContactBatch) {
+      const size_t bn = std::min(kContactBatch, count - b0);
+      pair_contacts(touching + b0, bn, f);
+      for (size_t c = 0; c < bn; ++c) {
+        const Pair& p = pairs_[touching[b0 + c]];
+        ++contacts_this_step_;
+        const int ia = slot_const_[p.a].kin, ib = slot_const_[p.b].kin;
+        slot_force_[ia] += f[c].force;
+        slot_force_[ib] -= f[c].force;
+        slot_torque_[ia] += f[c].torque_i;
+        slot_torque_[ib] -= f[c].torque_j;
+        pair_elastic_J_ += f[c].elastic_J;
+      }
     }
   }
 }
@@ -1105,21 +1140,31 @@ bool World::pair_pass_threaded(double kick_s) {
         const bool a_second = slot_const_[p.a].kin >= R.acc_begin;
         add(p, f, a_second, !a_second);
       }
-      PairForce f;
-      size_t touching[kPairChunk], next = 0, count = 0;
+      // In batches: the pairs of a batch that reach into a later range were computed before;
+      // the others are computed together, then all are added in pair order.
+      PairForce f[kContactBatch];
+      size_t touching[kPairChunk], own[kContactBatch], next = 0, count = 0;
       for (size_t n0 = R.begin; n0 < R.end; n0 += kPairChunk) {
         const size_t k = touching_pairs(n0, std::min(n0 + kPairChunk, R.end), touching, true);
-        for (size_t c = 0; c < k; ++c) {
-          const size_t n = touching[c];
-          const Pair& p = pairs_[n];
-          while (next < R.own_cross.size() && cross_[R.own_cross[next]] < n) ++next;
-          const bool cross = next < R.own_cross.size() && cross_[R.own_cross[next]] == n;
-          const PairForce& g = cross ? cross_force_[R.own_cross[next]] : f;
-          if (!cross) pair_contact(n, f);
-          const bool a_first = slot_const_[p.a].kin < R.acc_end;
-          add(p, g, a_first || !cross, !a_first || !cross);
-          if (energy) pair_energy_[n] = g.elastic_J;
-          ++count;
+        for (size_t b0 = 0; b0 < k; b0 += kContactBatch) {
+          const size_t bn = std::min(kContactBatch, k - b0);
+          size_t m = 0;
+          for (size_t c = 0; c < bn; ++c)
+            if (!pairs_[touching[b0 + c]].cross) own[m++] = touching[b0 + c];
+          pair_contacts(own, m, f);
+          m = 0;
+          for (size_t c = 0; c < bn; ++c) {
+            const size_t n = touching[b0 + c];
+            const Pair& p = pairs_[n];
+            const bool cross = p.cross;
+            if (cross)
+              while (next + 1 < R.own_cross.size() && cross_[R.own_cross[next]] < n) ++next;
+            const PairForce& g = cross ? cross_force_[R.own_cross[next]] : f[m++];
+            const bool a_first = slot_const_[p.a].kin < R.acc_end;
+            add(p, g, a_first || !cross, !a_first || !cross);
+            if (energy) pair_energy_[n] = g.elastic_J;
+            ++count;
+          }
         }
       }
       counts[r] = count;

@@ -261,6 +261,15 @@ class World {
   // One touching contact: its force on i, the torques on i and j about their centres of mass and
   // (on energy-check steps) the energy its springs hold.
   void pair_contact(size_t n, PairForce& out);
+  // pair_contact for each of a batch of pairs (at most kContactBatch): out[k] for list[k].
+  static constexpr size_t kContactBatch = 32;
+  void pair_contacts(const size_t* list, size_t count, PairForce* out);
+  [[noreturn, gnu::cold, gnu::noinline]] void throw_pair_overlap(const Pair& p, double overlap_m,
+                                                                 double r_min_m) const;
+  void pair_geometry(size_t n, ContactInput& in, Eigen::Vector3d& arm_i, Eigen::Vector3d& arm_j);
+  void pair_result(const ContactInput& in, const ContactLaw::Result& r,
+                   const Eigen::Vector3d& arm_i, const Eigen::Vector3d& arm_j,
+                   PairForce& out) const;
   void pair_pass_serial();
   // kick_s > 0: each range also closes its bodies' step with that half kick and drifts them
   // through the next step (see ahead_); returns whether it did.

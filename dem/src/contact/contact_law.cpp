@@ -131,6 +131,7 @@ ContactLaw ContactLaw::from_params(const Params& contact) {
                    "set normal to linear or hertz_mindlin");
   law.history_size_ = offset;
   law.kernel_ = contact_kernel(law.names_);
+  law.batch_ = contact_batch_kernel(law.names_);
   return law;
 }
 

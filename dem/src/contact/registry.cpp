@@ -120,7 +120,9 @@ constexpr bool is_none(const char* name) {
 // torque, each sub-model called directly (and so inlined); a `none` slot adds nothing and is
 // left out.
 template <size_t n, size_t d, size_t t, size_t r>
-ContactLaw::Result kernel(const ContactInput& in, const ContactLaw::Coef& c, double* history) {
+[[gnu::always_inline]] inline ContactLaw::Result kernel(const ContactInput& in,
+                                                        const ContactLaw::Coef& c,
+                                                        double* history) {
   constexpr const SubModel& N = kRegistry[kNormal[n]];
   constexpr const SubModel& D = kRegistry[kDamping[d]];
   constexpr const SubModel& T = kRegistry[kTangential[t]];
@@ -143,12 +145,24 @@ ContactLaw::Result kernel(const ContactInput& in, const ContactLaw::Coef& c, dou
   return res;
 }
 
+template <size_t n, size_t d, size_t t, size_t r>
+void batch(const ContactInput* in, double* const* history, size_t count, const ContactLaw::Coef& c,
+           ContactLaw::Result* out) {
+  for (size_t k = 0; k < count; ++k) out[k] = kernel<n, d, t, r>(in[k], c, history[k]);
+}
+
 constexpr size_t kD = kDamping.size(), kT = kTangential.size(), kR = kRolling.size();
 template <size_t... I>
 constexpr std::array<ContactLaw::Kernel, sizeof...(I)> make_kernels(std::index_sequence<I...>) {
   return {&kernel<I / (kD * kT * kR), I / (kT * kR) % kD, I / kR % kT, I % kR>...};
 }
+template <size_t... I>
+constexpr std::array<ContactLaw::BatchKernel, sizeof...(I)> make_batches(
+    std::index_sequence<I...>) {
+  return {&batch<I / (kD * kT * kR), I / (kT * kR) % kD, I / kR % kT, I % kR>...};
+}
 constexpr auto kKernels = make_kernels(std::make_index_sequence<kNormal.size() * kD * kT * kR>{});
+constexpr auto kBatches = make_batches(std::make_index_sequence<kNormal.size() * kD * kT * kR>{});
 
 template <size_t K>
 int position(const std::array<size_t, K>& rows, const std::string& name) {
@@ -169,6 +183,13 @@ ContactLaw::Kernel contact_kernel(const std::string names[4]) {
             t = position(kTangential, names[2]), r = position(kRolling, names[3]);
   if (n < 0 || d < 0 || t < 0 || r < 0) return nullptr;
   return kKernels[((n * kD + d) * kT + t) * kR + r];
+}
+
+ContactLaw::BatchKernel contact_batch_kernel(const std::string names[4]) {
+  const int n = position(kNormal, names[0]), d = position(kDamping, names[1]),
+            t = position(kTangential, names[2]), r = position(kRolling, names[3]);
+  if (n < 0 || d < 0 || t < 0 || r < 0) return nullptr;
+  return kBatches[((n * kD + d) * kT + t) * kR + r];
 }
 
 }  // namespace dem

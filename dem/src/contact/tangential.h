@@ -14,8 +14,8 @@ inline Eigen::Vector3d tangential_none(const ContactInput&, const NormalOut&, do
 
 // Shared by the tangential springs: the accumulated displacement, turned into today's tangent
 // plane (keeping its length), plus this step's slip; Coulomb-limited force.
-inline Eigen::Vector3d shear_spring(const ContactInput& in, double ks, double beta_s, double fn,
-                                    double* h) {
+[[gnu::always_inline]] inline Eigen::Vector3d shear_spring(const ContactInput& in, double ks,
+                                                           double beta_s, double fn, double* h) {
   Eigen::Map<Eigen::Vector3d> xi(h);
   // Turn the stored displacement into the current tangent plane, keeping its length (the
   // contact plane rotates with the bodies; LIGGGHTS and LAMMPS do the same).

@@ -114,10 +114,19 @@ class ContactLaw {
   // One combination of sub-models compiled into one function (registry.cpp makes one for every
   // combination the registry allows).
   using Kernel = Result (*)(const ContactInput&, const Coef&, double* history);
+  // The same kernel over a batch of contacts: out[k] from in[k] and history[k], k < count.
+  using BatchKernel = void (*)(const ContactInput* in, double* const* history, size_t count,
+                               const Coef&, Result* out);
 
   // The force and rolling torque on i, advancing the contact's history.
   Result evaluate(const ContactInput& in, double* history) const {
     return kernel_(in, coef_, history);
+  }
+  // evaluate for each of a batch of contacts, in one call: their kernels inlined in one loop, so
+  // that the contacts' chains of dependent operations overlap.
+  void evaluate_batch(const ContactInput* in, double* const* history, size_t count,
+                      Result* out) const {
+    batch_(in, history, count, coef_, out);
   }
 
   int history_size() const { return history_size_; }
@@ -132,6 +141,7 @@ class ContactLaw {
   const SubModel* models_[4] = {nullptr, nullptr, nullptr, nullptr};
   Coef coef_;
   Kernel kernel_ = nullptr;
+  BatchKernel batch_ = nullptr;
   int history_size_ = 0;
   std::string names_[4];
   double friction_ = 0;
@@ -140,5 +150,7 @@ class ContactLaw {
 // The compiled kernel of the sub-models named for the four slots (registry names; nullptr if a
 // name is not in the registry).
 ContactLaw::Kernel contact_kernel(const std::string names[4]);
+// The same, over a batch of contacts.
+ContactLaw::BatchKernel contact_batch_kernel(const std::string names[4]);
 
 }  // namespace dem
