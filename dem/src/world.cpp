@@ -88,7 +88,7 @@ uint64_t wall_key(int sphere, int wall, int feature) {
 // below one ulp: to x^5 and x^6 for |x| < 1e-3 (the next terms are under 1e-21 of the result),
 // to x^9 and x^10 for |x| < 1e-2 (under 1e-27); larger angles go to libm. Given x^2, this
 // returns sin(x)/x and cos(x): both are series in x^2, so a small turn needs no square root.
-void sinc_cos(double x2, double& sinc, double& c) {
+[[gnu::always_inline]] inline void sinc_cos(double x2, double& sinc, double& c) {
   constexpr double k3 = 1.0 / 6, k5 = 1.0 / 20, k7 = 1.0 / 42, k9 = 1.0 / 72;
   constexpr double k2 = 1.0 / 2, k4 = 1.0 / 12, k6 = 1.0 / 30, k8 = 1.0 / 56, k10 = 1.0 / 90;
   if (x2 < 1e-6) {
@@ -104,7 +104,7 @@ void sinc_cos(double x2, double& sinc, double& c) {
   }
 }
 
-void sin_cos(double x, double& s, double& c) {
+[[gnu::always_inline]] inline void sin_cos(double x, double& s, double& c) {
   double sinc;
   sinc_cos(x * x, sinc, c);
   s = x * sinc;
@@ -929,8 +929,9 @@ void World::pair_contacts(const size_t* list, size_t count, PairForce* out) {
   // kernel inlined in its loop) and the results. A contact is a long chain of dependent
   // operations; contacts in a loop of their own overlap where one call each kept them apart.
   // Each contact's arithmetic is the one of pair_contact, so the forces are the same to the bit.
+  if (count == 0) return;
   ContactInput in[kContactBatch];
-  double* hist[kContactBatch];
+  double* hist[kContactBatch] = {};
   Eigen::Vector3d arm_i[kContactBatch], arm_j[kContactBatch];
   ContactLaw::Result r[kContactBatch];
   const int H = law_.history_size();
@@ -1174,10 +1175,7 @@ bool World::pair_pass_threaded(double kick_s) {
       // with later ranges were computed before): close its bodies' step and make their part
       // of the next step's pass, as step_once would.
       AheadPass A;  // (a local: parts[r] and parts[r + 1] may share a cache line)
-      for (size_t i = cut[r]; i < cut[r + 1]; ++i) {
-        A.finite = close_body(i, kick_s) && A.finite;
-        A.worst = std::max(A.worst, drift_body(i));
-      }
+      drift_bodies(cut[r], cut[r + 1], kick_s, A.worst, A.finite);
       parts[r] = A;
     }
   });
@@ -1506,21 +1504,58 @@ inline void turn_isotropic(Body& b, double dt) {
 
 }  // namespace
 
+namespace {
+
+// The half kick and the drift of a body that moves under forces (velocity Verlet).
+inline void kick_and_move(Body& b, double h, double dt) {
+  b.v += h * b.force / b.mass_kg;
+  b.L += h * b.torque;
+  b.x += dt * b.v;
+}
+
+// A clump's turn over dt, the free-body splitting between the torque half kicks (conserves |L|
+// exactly and the energy to O(dt^2)), for N bodies at once: each body's five turns are a chain,
+// each waiting on the last, and N chains side by side overlap in the core. Each body gets the
+// arithmetic of one alone. Out: R (the new orientation's rotation matrix, which places the
+// spheres) and omega (the world angular velocity: Lb is L in the new principal frame).
+template <size_t N>
+inline void turn_clumps(Body* const (&b)[N], double h, double dt, Eigen::Matrix3d (&R)[N],
+                        Eigen::Vector3d (&omega)[N]) {
+  Eigen::Vector3d Lb[N], inv_I[N];
+  for (size_t n = 0; n < N; ++n) {
+    Lb[n] = b[n]->q.conjugate() * b[n]->L;
+    inv_I[n] = b[n]->principal_moments_kgm2.cwiseInverse();
+  }
+  for (size_t n = 0; n < N; ++n) rotate_about<0>(b[n]->q, Lb[n], inv_I[n], h);
+  for (size_t n = 0; n < N; ++n) rotate_about<1>(b[n]->q, Lb[n], inv_I[n], h);
+  for (size_t n = 0; n < N; ++n) rotate_about<2>(b[n]->q, Lb[n], inv_I[n], dt);
+  for (size_t n = 0; n < N; ++n) rotate_about<1>(b[n]->q, Lb[n], inv_I[n], h);
+  for (size_t n = 0; n < N; ++n) rotate_about<0>(b[n]->q, Lb[n], inv_I[n], h);
+  for (size_t n = 0; n < N; ++n) {
+    b[n]->q.normalize();
+    R[n] = b[n]->q.toRotationMatrix();
+    omega[n] = R[n] * Lb[n].cwiseProduct(inv_I[n]);
+  }
+}
+
+inline bool isotropic(const Body& b) {
+  const Eigen::Vector3d& I = b.principal_moments_kgm2;
+  return I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff();
+}
+
+}  // namespace
+
 double World::drift_body(size_t i) {
   const double h = 0.5 * dt_;
   Body& b = bodies_[i];
-  Eigen::Vector3d omega;  // the world angular velocity, when the rotation gives it
-  const Eigen::Vector3d* known = nullptr;
   if (lone_[i] && active_[i]) {
     // A lone sphere (the general path below, with what cannot apply to it left out): a kick,
     // a drift, and one exact turn about L, which is constant between kicks (omega = L / I).
-    b.v += h * b.force / b.mass_kg;
-    b.L += h * b.torque;
-    b.x += dt_ * b.v;
+    kick_and_move(b, h, dt_);
     if (b.L.squaredNorm() != 0) turn_isotropic(b, dt_);
     const int k = b.first_sphere;
     pos_[k] = b.x;
-    omega = isotropic_omega(b);
+    const Eigen::Vector3d omega = isotropic_omega(b);
     load_body(i, &omega);
     return (pos_[k] - pos_at_build_[k]).squaredNorm();
   }
@@ -1531,42 +1566,76 @@ double World::drift_body(size_t i) {
     if (ang > 0)
       b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, w.normalized())) * b.q).normalized();
   } else if (active_[i]) {
-    // Velocity Verlet: half kick, drift, (forces), half kick. Rotation: the free-body
-    // splitting over dt between the torque half kicks conserves |L| exactly and the energy to
-    // O(dt^2).
-    b.v += h * b.force / b.mass_kg;
-    b.L += h * b.torque;
-    b.x += dt_ * b.v;
-    const Eigen::Vector3d& I = b.principal_moments_kgm2;
-    if (b.L.squaredNorm() == 0) {
-      // not turning: nothing to rotate
-    } else if (I.maxCoeff() - I.minCoeff() <= 1e-12 * I.maxCoeff()) {
-      turn_isotropic(b, dt_);
-    } else {
-      Eigen::Vector3d Lb = b.q.conjugate() * b.L;
-      const Eigen::Vector3d inv_I = I.cwiseInverse();
-      rotate_about<0>(b.q, Lb, inv_I, h);
-      rotate_about<1>(b.q, Lb, inv_I, h);
-      rotate_about<2>(b.q, Lb, inv_I, dt_);
-      rotate_about<1>(b.q, Lb, inv_I, h);
-      rotate_about<0>(b.q, Lb, inv_I, h);
-      b.q.normalize();
-      // One rotation matrix places the spheres and turns the body-frame angular velocity
-      // (Lb is L in the new principal frame) into the world's.
-      const Eigen::Matrix3d R = b.q.toRotationMatrix();
-      omega = R * Lb.cwiseProduct(inv_I);
-      known = &omega;
-      place_spheres(b, &R);
-    }
+    kick_and_move(b, h, dt_);
+    return turn_and_place(i);
   }
   // The body's spheres and what the force pass needs of it, in the same pass.
-  if (!known) place_spheres(b);
+  return place_and_load(i, nullptr, nullptr);
+}
+
+double World::turn_and_place(size_t i) {
+  Body& b = bodies_[i];
+  if (b.L.squaredNorm() == 0) return place_and_load(i, nullptr, nullptr);  // not turning
+  if (isotropic(b)) {
+    turn_isotropic(b, dt_);
+    return place_and_load(i, nullptr, nullptr);
+  }
+  Body* const one[1] = {&b};
+  Eigen::Matrix3d R[1];
+  Eigen::Vector3d omega[1];
+  turn_clumps<1>(one, 0.5 * dt_, dt_, R, omega);
+  return place_and_load(i, &R[0], &omega[0]);
+}
+
+double World::place_and_load(size_t i, const Eigen::Matrix3d* R, const Eigen::Vector3d* omega) {
+  const Body& b = bodies_[i];
+  place_spheres(b, R);
   double worst = 0;
   if (active_[i])
     for (int k = b.first_sphere; k < b.first_sphere + b.sphere_count; ++k)
       worst = std::max(worst, (pos_[k] - pos_at_build_[k]).squaredNorm());
-  load_body(i, known);
+  load_body(i, omega);
   return worst;
+}
+
+void World::drift_bodies(size_t i0, size_t i1, double close_kick_s, double& worst, bool& finite) {
+  // kTurnGroup clumps that turn at a time (turn_clumps), else one body at a time; each body's
+  // step is its own, so the order of neighbours' parts does not matter, and the largest travel is
+  // taken in body order, as one at a time.
+  constexpr size_t G = kTurnGroup;
+  size_t i = i0;
+  for (; i + G <= i1; i += G) {
+    bool clumps = true;
+    for (size_t g = 0; g < G; ++g) {
+      const size_t j = i + g;
+      if (close_kick_s >= 0) finite = close_body(j, close_kick_s) && finite;
+      clumps = clumps && !lone_[j] && active_[j] && !fixed_[j] && !isotropic(bodies_[j]);
+    }
+    if (!clumps) {
+      for (size_t g = 0; g < G; ++g) worst = std::max(worst, drift_body(i + g));
+      continue;
+    }
+    const double h = 0.5 * dt_;
+    Body* group[G];
+    bool turning = true;
+    for (size_t g = 0; g < G; ++g) {
+      group[g] = &bodies_[i + g];
+      kick_and_move(*group[g], h, dt_);
+      turning = turning && group[g]->L.squaredNorm() != 0;
+    }
+    if (!turning) {
+      for (size_t g = 0; g < G; ++g) worst = std::max(worst, turn_and_place(i + g));
+      continue;
+    }
+    Eigen::Matrix3d R[G];
+    Eigen::Vector3d omega[G];
+    turn_clumps<G>(group, h, dt_, R, omega);
+    for (size_t g = 0; g < G; ++g) worst = std::max(worst, place_and_load(i + g, &R[g], &omega[g]));
+  }
+  for (; i < i1; ++i) {
+    if (close_kick_s >= 0) finite = close_body(i, close_kick_s) && finite;
+    worst = std::max(worst, drift_body(i));
+  }
 }
 
 size_t World::threads_allowed() {
@@ -1596,10 +1665,7 @@ void World::step_once(bool more_follow) {  // (its callers have started the worl
   };
   const bool closing = close_pending_;
   auto pass = [&](size_t i0, size_t i1, Pass p) {
-    for (size_t i = i0; i < i1; ++i) {
-      if (closing) p.finite = close_body(i, h) && p.finite;
-      p.worst = std::max(p.worst, drift_body(i));
-    }
+    drift_bodies(i0, i1, closing ? h : -1.0, p.worst, p.finite);
     return p;
   };
   size_bodies_arrays();

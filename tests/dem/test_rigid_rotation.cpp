@@ -46,3 +46,41 @@ TEST(RigidRotation, TorqueFreeAsymmetricClumpConservesAngularMomentumAndEnergyOv
   EXPECT_LT((wdem - wb).norm(), 0.01 * wb.norm())
       << "dem " << wdem.transpose() << " vs Euler " << wb.transpose();
 }
+
+// The pass over the bodies turns clumps side by side (World::drift_bodies, several chains at
+// once): each clump must get the bits it gets alone. Eight tumbling clumps in free fall, no
+// contacts, one of them not turning (the group falls back to one at a time), against each in a
+// world of its own: positions, velocities, angular momenta and orientations the same to the bit.
+TEST(RigidRotation, ClumpsTurnedSideBySideGetTheBitsOfEachAlone) {
+  auto make = [] {
+    return dem::World(
+        dem::ContactLaw::from_params(testdem::contact({{"normal", "linear"}, {"kn_N_m", 1e5}})),
+        testdem::settings(1e-5, Eigen::Vector3d(0, 0, -9.81)));
+  };
+  auto spec = [](int k) {
+    auto s = dem::sphere_body({{Eigen::Vector3d(0.03, 0, 0), 0.01},
+                               {Eigen::Vector3d(-0.01, 0.02 + 0.002 * k, 0), 0.008},
+                               {Eigen::Vector3d(0, -0.01, 0.015), 0.006}},
+                              2610, Eigen::Vector3d(0.2 * k, 0, 0));
+    s.angular_velocity_rad_s =
+        k == 5 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.5 + k, 20 - 2 * k, 1.0 + 0.3 * k);
+    s.velocity_m_s = Eigen::Vector3d(0, 0.1 * k, 0);
+    return s;
+  };
+  constexpr int kClumps = 8, kSteps = 2000;
+  dem::World all = make();
+  for (int k = 0; k < kClumps; ++k) all.add_body(spec(k));
+  all.advance(kSteps);
+  for (int k = 0; k < kClumps; ++k) {
+    dem::World alone = make();
+    alone.add_body(spec(k));
+    alone.advance(kSteps);
+    const dem::Body &a = all.bodies()[k], &b = alone.bodies()[0];
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(a.x[d], b.x[d]) << k;
+      EXPECT_EQ(a.v[d], b.v[d]) << k;
+      EXPECT_EQ(a.L[d], b.L[d]) << k;
+    }
+    EXPECT_EQ(a.q.coeffs(), b.q.coeffs()) << k;
+  }
+}

@@ -315,6 +315,14 @@ class World {
   // One body's drift (and rotation), its spheres placed and loaded; returns its spheres' largest
   // squared travel since the neighbour list was built.
   double drift_body(size_t i);
+  // drift_body's parts after the kick: the turn (a clump's, or a sphere's) and the spheres placed
+  // and loaded (R, omega: the new orientation's matrix and world angular velocity, when known).
+  double turn_and_place(size_t i);
+  double place_and_load(size_t i, const Eigen::Matrix3d* R, const Eigen::Vector3d* omega);
+  // Bodies [i0, i1): each one's closing kick of close_kick_s first (none when negative), then its
+  // drift_body; worst and finite fold in their results as one body at a time would.
+  void drift_bodies(size_t i0, size_t i1, double close_kick_s, double& worst, bool& finite);
+  static constexpr size_t kTurnGroup = 4;  // clumps turned side by side (drift_bodies)
   // The cost model the cuts start from, in units of a pair that does not touch: an accumulator
   // (its body's closing kick and drift, about 2.4 pairs' time in a one-thread profile) and a
   // touching pair's extra (its contact law).
