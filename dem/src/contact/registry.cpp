@@ -118,7 +118,7 @@ constexpr bool is_none(const char* name) {
 
 // One combination: the normal force with its dashpot, the tangential force and the rolling
 // torque, each sub-model called directly (and so inlined); a `none` slot adds nothing and is
-// left out.
+// left out. (Always inlined into the batch's loop, below; the one-contact kernel is its own copy.)
 template <size_t n, size_t d, size_t t, size_t r>
 [[gnu::always_inline]] inline ContactLaw::Result kernel(const ContactInput& in,
                                                         const ContactLaw::Coef& c,
@@ -145,6 +145,7 @@ template <size_t n, size_t d, size_t t, size_t r>
   return res;
 }
 
+// The kernel over a batch of contacts, in one loop: consecutive contacts' chains overlap.
 template <size_t n, size_t d, size_t t, size_t r>
 void batch(const ContactInput* in, double* const* history, size_t count, const ContactLaw::Coef& c,
            ContactLaw::Result* out) {
@@ -178,18 +179,24 @@ const std::vector<SubModel>& contact_registry() {
   return table;
 }
 
-ContactLaw::Kernel contact_kernel(const std::string names[4]) {
+namespace {
+// The combination's index in kKernels and kBatches, or -1 when a name is not in the registry.
+int combination(const std::string names[4]) {
   const int n = position(kNormal, names[0]), d = position(kDamping, names[1]),
             t = position(kTangential, names[2]), r = position(kRolling, names[3]);
-  if (n < 0 || d < 0 || t < 0 || r < 0) return nullptr;
-  return kKernels[((n * kD + d) * kT + t) * kR + r];
+  if (n < 0 || d < 0 || t < 0 || r < 0) return -1;
+  return static_cast<int>(((n * kD + d) * kT + t) * kR + r);
+}
+}  // namespace
+
+ContactLaw::Kernel contact_kernel(const std::string names[4]) {
+  const int c = combination(names);
+  return c < 0 ? nullptr : kKernels[c];
 }
 
 ContactLaw::BatchKernel contact_batch_kernel(const std::string names[4]) {
-  const int n = position(kNormal, names[0]), d = position(kDamping, names[1]),
-            t = position(kTangential, names[2]), r = position(kRolling, names[3]);
-  if (n < 0 || d < 0 || t < 0 || r < 0) return nullptr;
-  return kBatches[((n * kD + d) * kT + t) * kR + r];
+  const int c = combination(names);
+  return c < 0 ? nullptr : kBatches[c];
 }
 
 }  // namespace dem

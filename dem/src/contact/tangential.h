@@ -13,7 +13,9 @@ inline Eigen::Vector3d tangential_none(const ContactInput&, const NormalOut&, do
 }
 
 // Shared by the tangential springs: the accumulated displacement, turned into today's tangent
-// plane (keeping its length), plus this step's slip; Coulomb-limited force.
+// plane (keeping its length), plus this step's slip; Coulomb-limited force. (Inlined into each
+// tangential model; the models themselves are left to the compiler: forced into the contact
+// batch's loop too, the dense bed ran 4 to 8 % slower, docs/dem.md.)
 [[gnu::always_inline]] inline Eigen::Vector3d shear_spring(const ContactInput& in, double ks,
                                                            double beta_s, double fn, double* h) {
   Eigen::Map<Eigen::Vector3d> xi(h);
