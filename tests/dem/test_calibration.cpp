@@ -517,7 +517,7 @@ dem::Diagnosis diagnose_hidden(const std::string& change, uint64_t seed) {
   return out;
 }
 
-// A diagnosis at 40 clumps takes about 20 lab runs, about 6 minutes on two cores alone
+// A diagnosis at 40 clumps takes about 20 lab runs, about 3 minutes on two cores alone
 // (docs/calibration.md has the runs): the HiddenEffect tests are labelled `long`, and
 // QUICK=1 tools/bootstrap test leaves them out; bench/bench_diagnose.sh runs larger versions. The
 // Hertzian truth is found by the platen test (the bed's compression curve scatters too much at
