@@ -1502,10 +1502,6 @@ inline void turn_isotropic(Body& b, double dt) {
   b.q.coeffs() *= 0.5 * (3.0 - b.q.squaredNorm());
 }
 
-}  // namespace
-
-namespace {
-
 // The half kick and the drift of a body that moves under forces (velocity Verlet).
 inline void kick_and_move(Body& b, double h, double dt) {
   b.v += h * b.force / b.mass_kg;

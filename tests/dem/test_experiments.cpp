@@ -335,7 +335,7 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
 // minutes, too long for the suite. This is the shortest bed (178 mm along the tunnel) with a
 // 200 mm layer, where over eight seeds the difference is smaller (6 of 8 fully visible against
 // 4 of 8, free fractions 0.83 and 0.69): three seeds of each, a check that the model still shows
-// the mechanism, not a measure of the effect. 532 s in the suite on two cores (labelled `long`).
+// the mechanism, not a measure of the effect. 475 s in the suite on two cores (labelled `long`).
 TEST(LayeredBed, WithADeepScaledLayerItKeepsA15mmTunnelFullyVisibleMoreOftenThanTheRealBed) {
   const auto real = tunnel("real", 15, 1, 3);
   const auto layered = tunnel(
