@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include <tbb/blocked_range.h>
@@ -1049,7 +1050,8 @@ void World::partition_pairs(int threads) {
   }
   range_busy_s_.assign(threads, 0);
   range_steps_ = 0;
-  // A pair whose second accumulator is in a later range is computed before the ranges run; its
+  // A pair whose second accumulator is in a later range is computed with that range's incoming
+  // (pair_pass_threaded's groups) before either range adds it; its
   // result is added by its own range (first accumulator) and by the later one.
   for (int r = 0; r < threads; ++r)
     for (size_t m = ranges_[r].begin; m < ranges_[r].end; ++m) {
@@ -1059,6 +1061,8 @@ void World::partition_pairs(int threads) {
       int q = r + 1;
       while (second >= ranges_[q].acc_end) ++q;
       pairs_[m].cross = true;
+      std::vector<int>& g = ranges_[r].cross_groups;
+      if (std::find(g.begin(), g.end(), q) == g.end()) g.push_back(q);
       ranges_[r].own_cross.push_back(cross_.size());
       ranges_[q].incoming.push_back(cross_.size());
       cross_.push_back(m);
@@ -1094,7 +1098,7 @@ bool World::pair_pass_threaded(double kick_s) {
   // The serial pass's additions, in its order, on threads: every accumulator gets its pairs'
   // results in pair order. The list is cut into ranges of accumulators; a range adds what its
   // pairs give its own accumulators, first the results of the earlier ranges' pairs that reach
-  // into it (computed beforehand: they come first in pair order), then its own pairs'.
+  // into it (computed first: they come first in pair order), then its own pairs'.
   const int threads = static_cast<int>(std::min<size_t>(threads_allowed(), 64));
   if (ranges_threads_ != threads) partition_pairs(threads);
   // The wall contacts of each range's spheres in the range (else all of them first, here).
@@ -1103,13 +1107,44 @@ bool World::pair_pass_threaded(double kick_s) {
   if (wall_sinks_.size() < size_t(threads)) wall_sinks_.resize(threads);
   cross_force_.resize(cross_.size());
   const int H = law_.history_size();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, cross_.size(), 64),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t c = r.begin(); c < r.end(); ++c) {
-                        cross_force_[c].active = false;
-                        if (update_touching(cross_[c], H)) pair_contact(cross_[c], cross_force_[c]);
-                      }
-                    });
+  // The pairs that reach into range q (its incoming) are computed by whichever range first
+  // asks: q itself as it starts, or a range that owns some of them when it comes to them. A
+  // range that asks for pairs another is computing waits for it to finish, and the one
+  // computing waits on nothing, so no wait can close a cycle; and a range's bodies drift only
+  // after its pairs with later ranges are done. (They were computed in a parallel pass of
+  // their own before the ranges, one more join a step, its pairs spread over both cores: the
+  // dense bed's 5,000 steps on two threads took 7.91 to 8.02 s so, against 7.75 to 7.86 s now.)
+  std::array<std::atomic<int>, 64> group{};  // 0: not asked for, 1: being computed, 2: done
+  auto compute_group = [&](int q) {
+    const std::vector<size_t>& in = ranges_[q].incoming;
+    PairForce f[kContactBatch];
+    size_t list[kContactBatch], slot[kContactBatch];
+    for (size_t b0 = 0; b0 < in.size(); b0 += kContactBatch) {
+      const size_t bn = std::min(kContactBatch, in.size() - b0);
+      size_t m = 0;
+      for (size_t c = 0; c < bn; ++c) {
+        const size_t k = in[b0 + c];
+        cross_force_[k].active = false;
+        if (update_touching(cross_[k], H)) list[m] = cross_[k], slot[m++] = k;
+      }
+      pair_contacts(list, m, f);
+      for (size_t c = 0; c < m; ++c) cross_force_[slot[c]] = f[c];
+    }
+  };
+  auto ensure_group = [&](int q) {
+    int expect = 0;
+    if (group[q].compare_exchange_strong(expect, 1, std::memory_order_acquire)) {
+      try {
+        compute_group(q);
+      } catch (...) {  // (an overlap error: no range may wait for these forever)
+        group[q].store(2, std::memory_order_release);
+        throw;
+      }
+      group[q].store(2, std::memory_order_release);
+      return;
+    }
+    while (group[q].load(std::memory_order_acquire) != 2) std::this_thread::yield();
+  };
   const bool energy = energy_step();
   if (energy) pair_energy_.resize(pairs_.size());
   std::vector<size_t> counts(threads, 0);
@@ -1134,6 +1169,7 @@ bool World::pair_pass_threaded(double kick_s) {
     {
       const PairRange& R = ranges_[r];
       if (walls_in_ranges) wall_pass(threads, r);
+      ensure_group(r);
       for (const size_t c : R.incoming) {  // this range's accumulator is the second
         const PairForce& f = cross_force_[c];
         if (!f.active) continue;
@@ -1141,12 +1177,35 @@ bool World::pair_pass_threaded(double kick_s) {
         const bool a_second = slot_const_[p.a].kin >= R.acc_begin;
         add(p, f, a_second, !a_second);
       }
-      // In batches: the pairs of a batch that reach into a later range were computed before;
-      // the others are computed together, then all are added in pair order.
+      // In batches: the pairs of a batch that reach into a later range are their group's;
+      // the others are computed together, then all are added in pair order. A stretch of the
+      // list with no such pair (most of them) goes as the serial pass goes: its bookkeeping per
+      // contact made one range's pass 5 % slower than the serial pass (the dense bed, the pass
+      // forced onto one range).
       PairForce f[kContactBatch];
       size_t touching[kPairChunk], own[kContactBatch], next = 0, count = 0;
+      const size_t crossing = R.own_cross.size();
+      bool groups_ready = false;
       for (size_t n0 = R.begin; n0 < R.end; n0 += kPairChunk) {
-        const size_t k = touching_pairs(n0, std::min(n0 + kPairChunk, R.end), touching, true);
+        const size_t n1 = std::min(n0 + kPairChunk, R.end);
+        while (next + 1 < crossing && cross_[R.own_cross[next]] < n0) ++next;
+        const bool plain = !energy && (next >= crossing || cross_[R.own_cross[next]] < n0 ||
+                                       cross_[R.own_cross[next]] >= n1);
+        if (!plain && !groups_ready) {  // (its pairs' flags and forces are the groups')
+          for (const int q : R.cross_groups) ensure_group(q);
+          groups_ready = true;
+        }
+        const size_t k =
+            plain ? touching_pairs(n0, n1, touching) : touching_pairs(n0, n1, touching, true);
+        if (plain) {
+          for (size_t b0 = 0; b0 < k; b0 += kContactBatch) {
+            const size_t bn = std::min(kContactBatch, k - b0);
+            pair_contacts(touching + b0, bn, f);
+            for (size_t c = 0; c < bn; ++c) add(pairs_[touching[b0 + c]], f[c], true, true);
+          }
+          count += k;
+          continue;
+        }
         for (size_t b0 = 0; b0 < k; b0 += kContactBatch) {
           const size_t bn = std::min(kContactBatch, k - b0);
           size_t m = 0;
@@ -1172,7 +1231,7 @@ bool World::pair_pass_threaded(double kick_s) {
       add_wall_forces(wall_sinks_[walls_in_ranges ? r : 0].adds, R.acc_begin, R.acc_end);
       if (!fuse) return;
       // This range's sums are complete and no other range reads its bodies now (its pairs
-      // with later ranges were computed before): close its bodies' step and make their part
+      // with later ranges are done): close its bodies' step and make their part
       // of the next step's pass, as step_once would.
       AheadPass A;  // (a local: parts[r] and parts[r + 1] may share a cache line)
       drift_bodies(cut[r], cut[r + 1], kick_s, A.worst, A.finite);

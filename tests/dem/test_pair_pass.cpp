@@ -70,6 +70,9 @@ void expect_identical(const dem::World& a, const dem::World& b) {
 constexpr size_t kSpaceOrderWays[] = {std::numeric_limits<size_t>::max(), 0};
 
 TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
+  // On four threads (more than this machine's cores) the ranges' pairs with later ranges come
+  // from several ranges into one and from one into several: each group is computed by whichever
+  // range asks first, and waited for by the others.
   for (const size_t space_order : kSpaceOrderWays) {
     SCOPED_TRACE(space_order);
     dem::WorldSettings s = testdem::settings(2e-5);
@@ -78,24 +81,27 @@ TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
     s.parallel_min_bodies = 0;   // and on the bodies, which the pair ranges then close and drift
     s.spatial_min_spheres = 0;   // and the slots in space's order once the pile is dense
     s.space_order_min_spheres = space_order;
-    dem::World one(dem::ContactLaw::from_params(law()), s),
-        two(dem::ContactLaw::from_params(law()), s);
+    dem::World one(dem::ContactLaw::from_params(law()), s);
     build(one, true);
-    build(two, true);
     {
       tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
       one.run_until(0.15);
     }
-    {
-      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-      two.run_until(0.15);
-    }
     EXPECT_GT(one.contact_count(), one.bodies().size());  // a settled pile, not a free fall
-    // On two threads nearly every step's bodies were closed and drifted by the pair ranges
-    // (not the energy checks' steps, nor the last of each run_until).
     EXPECT_EQ(one.steps_closed_in_ranges(), 0);
-    EXPECT_GT(two.steps_closed_in_ranges(), two.steps() / 2);
-    expect_identical(one, two);
+    for (const int threads : {2, 4}) {
+      SCOPED_TRACE(threads);
+      dem::World many(dem::ContactLaw::from_params(law()), s);
+      build(many, true);
+      {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+        many.run_until(0.15);
+      }
+      // Nearly every step's bodies were closed and drifted by the pair ranges (not the energy
+      // checks' steps, nor the last of each run_until).
+      EXPECT_GT(many.steps_closed_in_ranges(), many.steps() / 2);
+      expect_identical(one, many);
+    }
   }
 }
 

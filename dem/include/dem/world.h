@@ -366,6 +366,7 @@ class World {
     size_t begin = 0, end = 0;
     int acc_begin = 0, acc_end = 0;
     std::vector<size_t> own_cross, incoming;
+    std::vector<int> cross_groups;  // the later ranges its own_cross reach into (ascending)
   };
   std::vector<PairRange> ranges_;
   int ranges_threads_ = 0;  // the thread count ranges_ was cut for (0: none yet)
