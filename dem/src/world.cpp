@@ -1698,7 +1698,7 @@ size_t World::threads_allowed() {
 }
 
 bool World::threaded_bodies() const {
-  return bodies_.size() >= settings_.parallel_min_bodies && threads_allowed() > 1;
+  return pos_.size() >= settings_.parallel_min_body_spheres && threads_allowed() > 1;
 }
 
 void World::step() { advance(1); }

@@ -78,8 +78,9 @@ TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
     dem::WorldSettings s = testdem::settings(2e-5);
     s.parallel_min_pairs = 0;    // threads on every pair pass when there are threads
     s.parallel_min_spheres = 0;  // and on every rebuild's search for pairs
-    s.parallel_min_bodies = 0;   // and on the bodies, which the pair ranges then close and drift
-    s.spatial_min_spheres = 0;   // and the slots in space's order once the pile is dense
+    s.parallel_min_body_spheres =
+        0;                      // and on the bodies, which the pair ranges then close and drift
+    s.spatial_min_spheres = 0;  // and the slots in space's order once the pile is dense
     s.space_order_min_spheres = space_order;
     dem::World one(dem::ContactLaw::from_params(law()), s);
     build(one, true);
@@ -112,7 +113,7 @@ TEST(PairPass, AWorldResumedFromItsStateContinuesBitForBit) {
     s.spatial_min_spheres = 0;
     s.space_order_min_spheres = space_order;
     s.parallel_min_pairs = 0;  // (on two threads: the ranges close and drift their bodies)
-    s.parallel_min_bodies = 0;
+    s.parallel_min_body_spheres = 0;
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
     dem::World whole(dem::ContactLaw::from_params(law()), s);
     build(whole, true);     // kept in space's order, not as added: the resumed world must find it
@@ -220,7 +221,7 @@ TEST(PairPass, ClosingEachStepInTheNextStepsPassChangesNoBit) {
     dem::WorldSettings s = testdem::settings(2e-5);
     s.spatial_min_spheres = 0;
     s.parallel_min_pairs = 0;
-    s.parallel_min_bodies = 0;
+    s.parallel_min_body_spheres = 0;
     dem::World stepped(dem::ContactLaw::from_params(law()), s),
         advanced(dem::ContactLaw::from_params(law()), s);
     build(stepped, true);
@@ -243,7 +244,7 @@ TEST(PairPass, WallContactsFoundByThePairRangesGiveTheOnePassForcesBitForBit) {
   dem::WorldSettings s = testdem::settings(2e-5);
   s.parallel_min_pairs = 0;
   s.parallel_min_spheres = 0;
-  s.parallel_min_bodies = 0;
+  s.parallel_min_body_spheres = 0;
   s.spatial_min_spheres = 0;
   auto make = [&](dem::World& w) {
     build(w, true);

@@ -94,9 +94,11 @@ struct WorldSettings {
   // ranges closed and drifted their own bodies: the pour's first 4,730 steps then ran with the
   // pass on one thread.)
   size_t parallel_min_pairs = 4096;
-  // The per-body passes run on threads for this many bodies (each body is on its own there, so
-  // the result does not depend on it).
-  size_t parallel_min_bodies = 4096;
+  // The per-body passes run on threads when the bodies hold this many spheres (each body is on
+  // its own there, so the result does not depend on it). Counted in spheres, since a clump's
+  // are placed one by one: counted in bodies, 2,000 clumps of ten spheres kept these passes on
+  // one thread, and two threads took 4.42 s where one took 4.01.
+  size_t parallel_min_body_spheres = 4096;
   // The neighbour-list rebuild searches the cells for pairs on threads from this many spheres
   // on (each thread a run of cells, joined in cell order): the same list either way.
   size_t parallel_min_spheres = 4096;
