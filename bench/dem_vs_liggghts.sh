@@ -9,15 +9,18 @@
 #   paired ratios; per scenario, what the second core gave each engine; and, before and after,
 #   how two independent one-thread runs side by side fare against one alone (on this kind of
 #   machine the two cores slow each other by up to half in some minutes, and every two-thread
-#   figure with them).
+#   figure with them) and how long a cache line takes between the two cores and back
+#   (core_round_trip: about 100 ns in some minutes, 300 to 400 in others; our threads share
+#   memory, LIGGGHTS's ranks do not).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 anchors="$here/../shared/anchors/dem"
 ours="$here/build/bench/bench_dem"
+trip="$here/build/bench/core_round_trip"
 frac="${1:-0.1}"
 repeats="${REPEATS:-3}"
 [[ "$repeats" =~ ^[1-9][0-9]*$ ]] || { echo "error: REPEATS=$repeats: not a whole number (e.g. REPEATS=3)"; exit 2; }
-[ -x "$ours" ] || { echo "build first: tools/bootstrap build"; exit 2; }
+[ -x "$ours" ] && [ -x "$trip" ] || { echo "build first: tools/bootstrap build"; exit 2; }
 for p in liggghts openmpi-bin; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || {
     echo "installing $p"; apt-get install -y -q "$p" >/dev/null; }
@@ -43,6 +46,7 @@ side_by_side() {  # the dense bed's first 500 steps: two one-thread runs at once
   alone=$("$ours" dense 500 1 | sed -E 's/.* ([0-9.e+]+) sphere-steps\/s.*/\1/')
   both=$( ("$ours" dense 500 1 & "$ours" dense 500 1; wait) | sed -E 's/.* ([0-9.e+]+) sphere-steps\/s.*/\1/' | awk '{s += $1} END {printf "%.3g", s / NR}')
   awk -v a="$alone" -v b="$both" 'BEGIN {printf "two one-thread runs side by side: each at %.2f of one alone'"'"'s speed\n", b / a}'
+  echo "a cache line from one core to the other and back: $("$trip") ns"
 }
 median() { tr ' ' '\n' | grep . | sort -g | awk '{v[NR] = $1} END {if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
 side_by_side
