@@ -79,10 +79,10 @@ for sc in spheres:in.spheres:20000 dense:in.dense:5000 clumps:in.clumps:20000; d
     range=$(echo "$rs" | tr ' ' '\n' | grep . | sort -g | awk 'NR == 1 {lo = $1} {hi = $1} END {printf "%.2f to %.2f", lo, hi}')
     printf "%-8s %-7s %14.3g %14.3g %8s %14s\n" "$name" "$t" "$o" "$l" "$ratio" "$range"
   done
-  awk -v o1="${om[1]}" -v o2="${om[2]}" -v l1="${lm[1]:-}" -v l2="${lm[2]:-}" 'BEGIN {
+  awk -v o1="${om[1]}" -v o2="${om[2]}" -v l1="${lm[1]:-}" -v l2="${lm[2]:-}" -v trip="$("$trip")" 'BEGIN {
     printf "  the second core: rockclump x%.2f", o2 / o1
     if (l1 + 0 > 0 && l2 + 0 > 0) printf ", liggghts x%.2f", l2 / l1
-    printf "\n" }'
+    printf " (a cache line between the cores and back: %s ns)\n", trip }'
   unset om lm
 done
 side_by_side
