@@ -1050,9 +1050,9 @@ void World::partition_pairs(int threads) {
   }
   range_busy_s_.assign(threads, 0);
   range_steps_ = 0;
-  // A pair whose second accumulator is in a later range is computed with that range's incoming
-  // (pair_pass_threaded's groups) before either range adds it; its
-  // result is added by its own range (first accumulator) and by the later one.
+  // A pair whose second accumulator is in a later range is computed with the later range's
+  // incoming (pair_pass_threaded's groups) before either range adds it; its result is added by
+  // its own range (first accumulator) and by the later one.
   for (int r = 0; r < threads; ++r)
     for (size_t m = ranges_[r].begin; m < ranges_[r].end; ++m) {
       const Pair& p = pairs_[m];
@@ -1180,7 +1180,7 @@ bool World::pair_pass_threaded(double kick_s) {
       // In batches: the pairs of a batch that reach into a later range are their group's;
       // the others are computed together, then all are added in pair order. A stretch of the
       // list with no such pair (most of them) goes as the serial pass goes: its bookkeeping per
-      // contact made one range's pass 5 % slower than the serial pass (the dense bed, the pass
+      // contact made one range's pass 6 % slower than the serial pass (the dense bed, the pass
       // forced onto one range).
       PairForce f[kContactBatch];
       size_t touching[kPairChunk], own[kContactBatch], next = 0, count = 0;
@@ -1231,8 +1231,8 @@ bool World::pair_pass_threaded(double kick_s) {
       add_wall_forces(wall_sinks_[walls_in_ranges ? r : 0].adds, R.acc_begin, R.acc_end);
       if (!fuse) return;
       // This range's sums are complete and no other range reads its bodies now (its pairs
-      // with later ranges are done): close its bodies' step and make their part
-      // of the next step's pass, as step_once would.
+      // with later ranges are done): close its bodies' step and make their part of the next
+      // step's pass, as step_once would.
       AheadPass A;  // (a local: parts[r] and parts[r + 1] may share a cache line)
       drift_bodies(cut[r], cut[r + 1], kick_s, A.worst, A.finite);
       parts[r] = A;

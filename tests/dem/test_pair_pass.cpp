@@ -76,11 +76,10 @@ TEST(PairPass, ThreadedSumsGiveTheSerialForcesBitForBit) {
   for (const size_t space_order : kSpaceOrderWays) {
     SCOPED_TRACE(space_order);
     dem::WorldSettings s = testdem::settings(2e-5);
-    s.parallel_min_pairs = 0;    // threads on every pair pass when there are threads
-    s.parallel_min_spheres = 0;  // and on every rebuild's search for pairs
-    s.parallel_min_body_spheres =
-        0;                      // and on the bodies, which the pair ranges then close and drift
-    s.spatial_min_spheres = 0;  // and the slots in space's order once the pile is dense
+    s.parallel_min_pairs = 0;         // threads on every pair pass when there are threads
+    s.parallel_min_spheres = 0;       // and on every rebuild's search for pairs
+    s.parallel_min_body_spheres = 0;  // and on the bodies, closed and drifted by the ranges
+    s.spatial_min_spheres = 0;        // and the slots in space's order once the pile is dense
     s.space_order_min_spheres = space_order;
     dem::World one(dem::ContactLaw::from_params(law()), s);
     build(one, true);
