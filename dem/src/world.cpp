@@ -1188,9 +1188,8 @@ bool World::pair_pass_threaded(double kick_s) {
       bool groups_ready = false;
       for (size_t n0 = R.begin; n0 < R.end; n0 += kPairChunk) {
         const size_t n1 = std::min(n0 + kPairChunk, R.end);
-        while (next + 1 < crossing && cross_[R.own_cross[next]] < n0) ++next;
-        const bool plain = !energy && (next >= crossing || cross_[R.own_cross[next]] < n0 ||
-                                       cross_[R.own_cross[next]] >= n1);
+        while (next < crossing && cross_[R.own_cross[next]] < n0) ++next;
+        const bool plain = !energy && (next == crossing || cross_[R.own_cross[next]] >= n1);
         if (!plain && !groups_ready) {  // (its pairs' flags and forces are the groups')
           for (const int q : R.cross_groups) ensure_group(q);
           groups_ready = true;
