@@ -20,7 +20,8 @@ add_executable(rockclump
   src/cmd_diagnose.cpp
   src/pictures.cpp
   src/calibration_jobs.cpp
-  src/run_cache.cpp)
+  src/run_cache.cpp
+  src/run_folder.cpp)
 target_include_directories(rockclump PRIVATE src)
 target_link_libraries(rockclump PRIVATE meshio shapefit clumplib dem TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(rockclump PRIVATE ROCKCLUMP_DEFAULT_SCANS="${PROJECT_SOURCE_DIR}/scans/default"

@@ -5,6 +5,7 @@
 // outputs. One test, because the run takes minutes.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -298,4 +299,62 @@ TEST(RunCli, OnDataOfTheTiltTestAloneTheWallFrictionIsCalibratedAndTheDiagnosisS
   EXPECT_NE(testshapes::slurp(out + "/report.html")
                 .find("Not run: the measured data have no fill.bulk_density_kg_m3"),
             std::string::npos);
+}
+
+// Files named as the temporaries a write cut short by a kill leaves (atomic_write's
+// PATH.tmp.PID.N, save_mesh's PATH.tmp.PID, POV-Ray's STEM.tmp.png), in an output folder a
+// killed run left.
+const char* const kInterruptedWrites[] = {
+    "experiments/tunnel/tunnel_stages.csv.tmp.18080.23", ".cache/experiments/ab12.json.tmp.77.0",
+    "exports/vtk_n10/rock.stl.tmp.4242", "pictures/rock_01.tmp.png"};
+
+static std::string folder_with_interrupted_writes(testshapes::TempDir& d) {
+  const std::string out = d.file("out");
+  for (const char* f : kInterruptedWrites) {
+    std::filesystem::create_directories(std::filesystem::path(out + "/" + f).parent_path());
+    d.write("out/" + std::string(f), "half a file");
+  }
+  d.write("out/notes.tmp.txt", "the user's own");  // not a temporary's name: kept
+  d.write("out/table.tmp.12a", "the user's own");
+  std::filesystem::create_directories(out + "/.stamps");
+  return out;
+}
+
+// A run killed while a write was in flight left that write's temporary file, and the resumed
+// run, which wrote the file again under a temporary of its own, left the old one beside it.
+// The next run on the folder takes every such temporary away, and only those; here it then
+// stops at the scans' size check (a wrong --unit), before any stage.
+TEST(RunCli, TheNextRunOnAFolderTakesAwayTheTemporariesOfWritesCutShortByAKill) {
+  testshapes::TempDir d;
+  std::filesystem::create_directories(d.file("scans"));
+  std::filesystem::copy_file(
+      std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/rock_01_equant.stl",
+      d.file("scans/rock.stl"));
+  const std::string out = folder_with_interrupted_writes(d);
+  const auto r = testshapes::run_rockclump_limited(
+      {"run", d.file("scans"), "--unit", "um", "--quick", "-o", out}, {});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  for (const char* f : kInterruptedWrites)
+    EXPECT_FALSE(std::filesystem::exists(out + "/" + f)) << f;
+  EXPECT_TRUE(std::filesystem::exists(out + "/notes.tmp.txt"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/table.tmp.12a"));
+}
+
+// Two runs on one folder would take each other's temporaries for leftovers and mix their
+// outputs: a run finding the folder held (an flock on OUT/.stamps/run.lock, which the kernel
+// drops when its holder ends, however it ends) is refused in one line and touches nothing.
+TEST(RunCli, ARunOnAFolderAnotherRunHoldsIsRefusedAndTouchesNothing) {
+  testshapes::TempDir d;
+  const std::string out = folder_with_interrupted_writes(d);
+  const int fd = ::open((out + "/.stamps/run.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const auto r = testshapes::run_rockclump_limited({"run", "-o", out, "--quick"}, {});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error: " + out + ": another rockclump run is writing this folder ("),
+            std::string::npos)
+      << r.err;
+  for (const char* f : kInterruptedWrites) EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(out + "/inspect.json"));
+  ::close(fd);
 }

@@ -43,6 +43,7 @@
 #include "pictures.h"
 #include "report.h"
 #include "run_cache.h"
+#include "run_folder.h"
 #include "shapefit/shape_descriptors.h"
 
 namespace rockclump_cli {
@@ -262,6 +263,16 @@ Runner add_run(CLI::App& app) {
       return print_error(a->out, "cannot create the output folder: " + ec.message(),
                          "check permissions"),
              kExitBadInput;
+    // One run at a time on a folder; holding it, the temporaries of a run killed mid-write are
+    // taken away (they were left over after a resumed run, beside the files it wrote again).
+    const FolderLock lock(out);
+    if (!lock.held()) {
+      if (!made.empty()) fs::remove_all(made, ec);
+      return print_error(a->out, lock.reason(),
+                         "wait for the other run to end, or give another -o"),
+             kExitBadInput;
+    }
+    remove_interrupted_writes(out);
     const Stamps stamps{out / ".stamps"};
     Sizes sizes = a->quick ? kQuick : kFull;
     if (particles->count()) sizes.lab_particles = a->particles;

@@ -1,0 +1,52 @@
+#include "run_folder.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <regex>
+
+namespace rockclump_cli {
+
+namespace fs = std::filesystem;
+
+FolderLock::FolderLock(const fs::path& out) {
+  const fs::path file = out / ".stamps" / "run.lock";
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    reason_ = std::string("cannot open ") + file.string() + ": " + std::strerror(errno);
+    return;
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    reason_ = errno == EWOULDBLOCK ? "another rockclump run is writing this folder"
+                                   : std::string("cannot lock it: ") + std::strerror(errno);
+    ::close(fd);
+    return;
+  }
+  fd_ = fd;
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // (closing the descriptor releases the lock)
+}
+
+int remove_interrupted_writes(const fs::path& out) {
+  static const std::regex temporary(R"(.+\.tmp\.([0-9]+(\.[0-9]+)?|png))");
+  int removed = 0;
+  std::error_code ec;
+  // (A folder that cannot be read is skipped: what it holds is not this run's to judge.)
+  for (auto it =
+           fs::recursive_directory_iterator(out, fs::directory_options::skip_permission_denied, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    std::error_code type_ec;
+    if (!it->is_regular_file(type_ec) || it->is_symlink(type_ec)) continue;
+    if (!std::regex_match(it->path().filename().string(), temporary)) continue;
+    std::error_code rm_ec;
+    if (fs::remove(it->path(), rm_ec)) ++removed;
+  }
+  return removed;
+}
+
+}  // namespace rockclump_cli

@@ -1,0 +1,36 @@
+// The output folder of `rockclump run`, held by one run at a time. A run killed in the middle of
+// a write leaves that write's temporary file behind (atomic_write's PATH.tmp.PID.N, save_mesh's
+// PATH.tmp.PID, POV-Ray's STEM.tmp.png); the next run on the folder, holding it alone, takes
+// them away, so a resumed run ends with exactly the files of an uninterrupted one.
+// Orchestration only.
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace rockclump_cli {
+
+// An exclusive advisory lock (flock) on OUT/.stamps/run.lock, held for the object's lifetime.
+// The kernel drops it when the process ends, however it ends, so a killed run never leaves the
+// folder locked.
+class FolderLock {
+ public:
+  // Inputs: the output folder (it and its .stamps folder exist). held() is false when another
+  // process holds the folder, or the lock file cannot be opened (reason() says which).
+  explicit FolderLock(const std::filesystem::path& out);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  bool held() const { return fd_ >= 0; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  int fd_ = -1;
+  std::string reason_;
+};
+
+// Inputs: the output folder, which the caller holds (FolderLock). Removes, anywhere under it,
+// the regular files named as a temporary of an interrupted write (NAME.tmp.DIGITS,
+// NAME.tmp.DIGITS.DIGITS, NAME.tmp.png) and nothing else. Returns how many it removed.
+int remove_interrupted_writes(const std::filesystem::path& out);
+
+}  // namespace rockclump_cli
