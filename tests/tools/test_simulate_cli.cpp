@@ -2,6 +2,7 @@
 // moments and resumed that ends exactly as an uninterrupted one.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -163,6 +164,39 @@ TEST(SimulateCli, RunKilledAtRandomMomentsAndResumedEndsExactlyAsAnUninterrupted
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(testshapes::slurp(out + "/bodies.csv"), testshapes::slurp(d.file("whole/bodies.csv")));
+  for (const auto& e : std::filesystem::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+// A run killed while it wrote a checkpoint or a snapshot left the write's temporary; the next
+// run on the folder takes such files away (and only those) before it writes. A run on a folder
+// another run holds (an flock on OUTDIR/.simulate.lock) is refused and touches nothing.
+TEST(SimulateCli, TheNextRunTakesAwayTheTemporariesOfAKilledOneAndAHeldFolderIsRefused) {
+  testshapes::TempDir d;
+  const std::string s = d.write("bounce.json", kBounce);
+  const std::string out = d.file("out");
+  std::filesystem::create_directories(out + "/vtk");
+  const std::string left[] = {d.write("out/checkpoint.bin.tmp.31337.2", "half a file"),
+                              d.write("out/vtk/bodies_000012.vtp.tmp.31337.40", "half a file")};
+  d.write("out/notes.tmp.txt", "the user's own");
+
+  const int fd = ::open((out + "/.simulate.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const auto held = testshapes::run_rockclump("simulate '" + s + "' -o '" + out + "'");
+  EXPECT_EQ(held.exit_code, 2);
+  EXPECT_NE(held.err.find("error: " + out + ": another rockclump run is writing this folder ("),
+            std::string::npos)
+      << held.err;
+  for (const auto& f : left) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(out + "/summary.json"));
+  ::close(fd);
+
+  const auto r = testshapes::run_rockclump("simulate '" + s + "' -o '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const auto& f : left) EXPECT_FALSE(std::filesystem::exists(f)) << f;
+  EXPECT_TRUE(std::filesystem::exists(out + "/notes.tmp.txt"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/summary.json"));
 }
 
 TEST(SimulateCli, CheckpointOfAnotherScenarioIsRefused) {

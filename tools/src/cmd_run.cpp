@@ -265,7 +265,7 @@ Runner add_run(CLI::App& app) {
              kExitBadInput;
     // One run at a time on a folder; holding it, the temporaries of a run killed mid-write are
     // taken away (they were left over after a resumed run, beside the files it wrote again).
-    const FolderLock lock(out);
+    const FolderLock lock(out / ".stamps" / "run.lock");
     if (!lock.held()) {
       if (!made.empty()) fs::remove_all(made, ec);
       return print_error(a->out, lock.reason(),

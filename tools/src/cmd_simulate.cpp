@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +15,7 @@
 #include "json_params.h"
 #include "meshio/load_mesh.h"
 #include "meshio/mesh_error.h"
+#include "run_folder.h"
 
 namespace rockclump_cli {
 namespace {
@@ -91,6 +93,15 @@ Runner add_simulate(CLI::App& app) {
       place_insert_libraries(j, a->scenario);
       const dem::Params p = json_to_params(j, a->scenario);
       dem::Scenario sc = dem::build_scenario(p);
+      // One run at a time on a folder; holding it, the temporaries of a run killed mid-write
+      // (a checkpoint, a snapshot) are taken away before this one writes.
+      if (!output_folder_ready(a->out)) return kExitBadInput;
+      const FolderLock lock(std::filesystem::path(a->out) / ".simulate.lock");
+      if (!lock.held())
+        return print_error(a->out, lock.reason(),
+                           "wait for the other run to end, or give another -o"),
+               kExitBadInput;
+      remove_interrupted_writes(a->out);
       dem::RunOptions o;
       o.out_dir = a->out;
       o.scenario_fingerprint = file_fingerprint(a->scenario);

@@ -12,8 +12,7 @@ namespace rockclump_cli {
 
 namespace fs = std::filesystem;
 
-FolderLock::FolderLock(const fs::path& out) {
-  const fs::path file = out / ".stamps" / "run.lock";
+FolderLock::FolderLock(const fs::path& file) {
   const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
     reason_ = std::string("cannot open ") + file.string() + ": " + std::strerror(errno);

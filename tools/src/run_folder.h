@@ -1,7 +1,7 @@
-// The output folder of `rockclump run`, held by one run at a time. A run killed in the middle of
-// a write leaves that write's temporary file behind (atomic_write's PATH.tmp.PID.N, save_mesh's
-// PATH.tmp.PID, POV-Ray's STEM.tmp.png); the next run on the folder, holding it alone, takes
-// them away, so a resumed run ends with exactly the files of an uninterrupted one.
+// The output folder of `rockclump run` or `simulate`, held by one run at a time. A run killed in
+// the middle of a write leaves that write's temporary file behind (atomic_write's PATH.tmp.PID.N,
+// save_mesh's PATH.tmp.PID, POV-Ray's STEM.tmp.png); the next run on the folder, holding it
+// alone, takes them away, so a resumed run ends with exactly the files of an uninterrupted one.
 // Orchestration only.
 #pragma once
 #include <filesystem>
@@ -9,14 +9,14 @@
 
 namespace rockclump_cli {
 
-// An exclusive advisory lock (flock) on OUT/.stamps/run.lock, held for the object's lifetime.
+// An exclusive advisory lock (flock) on a file in the folder, held for the object's lifetime.
 // The kernel drops it when the process ends, however it ends, so a killed run never leaves the
 // folder locked.
 class FolderLock {
  public:
-  // Inputs: the output folder (it and its .stamps folder exist). held() is false when another
-  // process holds the folder, or the lock file cannot be opened (reason() says which).
-  explicit FolderLock(const std::filesystem::path& out);
+  // Inputs: the lock file (its folder exists; it is made if missing). held() is false when
+  // another process holds it, or it cannot be opened (reason() says which).
+  explicit FolderLock(const std::filesystem::path& lock_file);
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
