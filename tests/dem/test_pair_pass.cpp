@@ -131,6 +131,39 @@ TEST(PairPass, AWorldResumedFromItsStateContinuesBitForBit) {
   }
 }
 
+// The tilt test and the hopper take a world back to an earlier state of its own and go on from
+// there. The wall contacts' histories then live in a new store, and a contact found through the
+// lists of the steps before must not reach the old one. (A change tried on 2026-12-24, a list
+// per range, left a list it did not walk as it was: the wall contacts went on in freed memory,
+// valgrind found it, the tilt test's angle changed in the fifth decimal in one run of eight,
+// and no test failed; this one then crashed.) On one thread and on two, the world taken back
+// ends as a world resumed from that state.
+TEST(PairPass, AWorldTakenBackToAnEarlierStateGoesOnAsOneResumedFromIt) {
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    dem::WorldSettings s = testdem::settings(2e-5);
+    s.spatial_min_spheres = 0;
+    s.parallel_min_pairs = 0;
+    s.parallel_min_body_spheres = 0;
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+    dem::World back(dem::ContactLaw::from_params(law()), s);
+    build(back);
+    back.run_until(0.08);  // on the floor and the walls: wall contacts with shear history
+    const dem::World::State saved = back.save_state();
+    EXPECT_FALSE(saved.wall_history.empty());
+    back.run_until(0.12);
+    back.load_state(saved);
+    back.run_until(0.15);
+    dem::World resumed(dem::ContactLaw::from_params(law()), s);
+    build(resumed);
+    resumed.load_state(saved);
+    resumed.run_until(0.15);
+    expect_identical(back, resumed);
+    for (size_t wi = 0; wi < back.walls().size(); ++wi)
+      EXPECT_TRUE(same_bits(back.walls()[wi].force_N, resumed.walls()[wi].force_N)) << wi;
+  }
+}
+
 // A falling pile kept in space's order at every rebuild against kept as added: the same forces
 // summed in another order, so the bodies agree to rounding (a force given to the wrong body, or
 // a pair lost in the reordering, would move one by millimetres), over the fall and the first
