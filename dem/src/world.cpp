@@ -1602,6 +1602,16 @@ inline bool isotropic(const Body& b) {
 double World::drift_body(size_t i) {
   const double h = 0.5 * dt_;
   Body& b = bodies_[i];
+  if (!active_[i]) {
+    // A removed body does not move (no kick reaches it), and no pair, wall list or wall pass
+    // holds its spheres: they stay where its last step put them, with its kinematics. Its
+    // spheres were placed and its body loaded again every step, to the same bits: in a repose
+    // run most clumps leave the platform, and that was most of the pass over the bodies. Only
+    // its force starts again at its weight, as every body's does.
+    b.force = b.mass_kg * settings_.gravity_m_s2;
+    b.torque.setZero();
+    return 0;
+  }
   if (lone_[i] && active_[i]) {
     // A lone sphere (the general path below, with what cannot apply to it left out): a kick,
     // a drift, and one exact turn about L, which is constant between kicks (omega = L / I).
