@@ -265,6 +265,15 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithTheNumbersOfItsJsonAndAKilledRunRe
     EXPECT_TRUE(a.count(name)) << name << " is left over in the resumed run's folder";
 }
 
+// A folder `scans` in d holding one of the default rocks.
+static std::string folder_of_one_scan(const testshapes::TempDir& d) {
+  std::filesystem::create_directories(d.file("scans"));
+  std::filesystem::copy_file(
+      std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/rock_01_equant.stl",
+      d.file("scans/rock.stl"));
+  return d.file("scans");
+}
+
 // A lab that ran only the tilt test: the main job calibrates the wall friction alone, holds the
 // other microproperties at their start (friction 0.73, kn 1.72 MN/m: the study's rule), runs the
 // lab tests with them, and skips the diagnosis, which needs the study's four responses, saying
@@ -272,10 +281,7 @@ TEST(RunCli, QuickRunReportOpensInChromiumWithTheNumbersOfItsJsonAndAKilledRunRe
 // calibration, after its full-size fills, and then failed the diagnosis.
 TEST(RunCli, OnDataOfTheTiltTestAloneTheWallFrictionIsCalibratedAndTheDiagnosisSkipped) {
   testshapes::TempDir d;
-  std::filesystem::create_directories(d.file("scans"));
-  std::filesystem::copy_file(
-      std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/rock_01_equant.stl",
-      d.file("scans/rock.stl"));
+  const std::string scans = folder_of_one_scan(d);
   const std::string measured = d.write("tilt.json", R"({"format": "rockclump-measured",
     "version": 1, "source": "a tilt test alone", "setup": {"particles": 0},
     "material": {"particle_density_kg_m3": {"value": 2610, "uncertainty": 26},
@@ -283,7 +289,7 @@ TEST(RunCli, OnDataOfTheTiltTestAloneTheWallFrictionIsCalibratedAndTheDiagnosisS
     "tests": {"wall-friction": {"friction_coefficient": {"value": 0.62, "uncertainty": 0.02}}}})");
   const std::string out = d.file("out");
   const auto r = testshapes::run_rockclump_limited(
-      {"run", d.file("scans"), "--measured", measured, "--quick", "-o", out}, {});
+      {"run", scans, "--measured", measured, "--quick", "-o", out}, {});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("[7/8] diagnose    skipped: the measured data have no "
                        "fill.bulk_density_kg_m3"),
@@ -326,13 +332,10 @@ static std::string folder_with_interrupted_writes(testshapes::TempDir& d) {
 // stops at the scans' size check (a wrong --unit), before any stage.
 TEST(RunCli, TheNextRunOnAFolderTakesAwayTheTemporariesOfWritesCutShortByAKill) {
   testshapes::TempDir d;
-  std::filesystem::create_directories(d.file("scans"));
-  std::filesystem::copy_file(
-      std::string(ROCKCLUMP_SOURCE_DIR) + "/scans/default/rock_01_equant.stl",
-      d.file("scans/rock.stl"));
+  const std::string scans = folder_of_one_scan(d);
   const std::string out = folder_with_interrupted_writes(d);
-  const auto r = testshapes::run_rockclump_limited(
-      {"run", d.file("scans"), "--unit", "um", "--quick", "-o", out}, {});
+  const auto r =
+      testshapes::run_rockclump_limited({"run", scans, "--unit", "um", "--quick", "-o", out}, {});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   for (const char* f : kInterruptedWrites)
     EXPECT_FALSE(std::filesystem::exists(out + "/" + f)) << f;
