@@ -1604,15 +1604,14 @@ double World::drift_body(size_t i) {
   Body& b = bodies_[i];
   if (!active_[i]) {
     // A removed body does not move (no kick reaches it), and no pair, wall list or wall pass
-    // holds its spheres: they stay where its last step put them, with its kinematics. Its
-    // spheres were placed and its body loaded again every step, to the same bits: in a repose
-    // run most clumps leave the platform, and that was most of the pass over the bodies. Only
-    // its force starts again at its weight, as every body's does.
+    // holds its spheres: they stay where its last step put them, with its kinematics (placing
+    // them again gave the same bits, and in a repose run, where most clumps leave the
+    // platform, it was most of this pass). Only its force starts again at its weight.
     b.force = b.mass_kg * settings_.gravity_m_s2;
     b.torque.setZero();
     return 0;
   }
-  if (lone_[i] && active_[i]) {
+  if (lone_[i]) {
     // A lone sphere (the general path below, with what cannot apply to it left out): a kick,
     // a drift, and one exact turn about L, which is constant between kicks (omega = L / I).
     kick_and_move(b, h, dt_);
@@ -1623,17 +1622,17 @@ double World::drift_body(size_t i) {
     load_body(i, &omega);
     return (pos_[k] - pos_at_build_[k]).squaredNorm();
   }
-  if (active_[i] && fixed_[i]) {
-    b.x += b.v * dt_;
-    const Eigen::Vector3d& w = fixed_omega_[i];
-    const double ang = w.norm() * dt_;
-    if (ang > 0)
-      b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, w.normalized())) * b.q).normalized();
-  } else if (active_[i]) {
+  if (!fixed_[i]) {
     kick_and_move(b, h, dt_);
     return turn_and_place(i);
   }
-  // The body's spheres and what the force pass needs of it, in the same pass.
+  // A body moved as prescribed: its spheres and what the force pass needs of it, in the same
+  // pass.
+  b.x += b.v * dt_;
+  const Eigen::Vector3d& w = fixed_omega_[i];
+  const double ang = w.norm() * dt_;
+  if (ang > 0)
+    b.q = (Eigen::Quaterniond(Eigen::AngleAxisd(ang, w.normalized())) * b.q).normalized();
   return place_and_load(i, nullptr, nullptr);
 }
 

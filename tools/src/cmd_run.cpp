@@ -23,6 +23,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "calibration_jobs.h"
@@ -265,14 +266,11 @@ Runner add_run(CLI::App& app) {
              kExitBadInput;
     // One run at a time on a folder; holding it, the temporaries of a run killed mid-write are
     // taken away (they were left over after a resumed run, beside the files it wrote again).
-    const FolderLock lock(out / ".stamps" / "run.lock");
-    if (!lock.held()) {
+    std::optional<FolderLock> lock;
+    if (!hold_output_folder(a->out, out / ".stamps" / "run.lock", lock)) {
       if (!made.empty()) fs::remove_all(made, ec);
-      return print_error(a->out, lock.reason(),
-                         "wait for the other run to end, or give another -o"),
-             kExitBadInput;
+      return kExitBadInput;
     }
-    remove_interrupted_writes(out);
     const Stamps stamps{out / ".stamps"};
     Sizes sizes = a->quick ? kQuick : kFull;
     if (particles->count()) sizes.lab_particles = a->particles;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_common.h"
 #include "commands.h"
@@ -96,12 +97,9 @@ Runner add_simulate(CLI::App& app) {
       // One run at a time on a folder; holding it, the temporaries of a run killed mid-write
       // (a checkpoint, a snapshot) are taken away before this one writes.
       if (!output_folder_ready(a->out)) return kExitBadInput;
-      const FolderLock lock(std::filesystem::path(a->out) / ".simulate.lock");
-      if (!lock.held())
-        return print_error(a->out, lock.reason(),
-                           "wait for the other run to end, or give another -o"),
-               kExitBadInput;
-      remove_interrupted_writes(a->out);
+      std::optional<FolderLock> lock;
+      if (!hold_output_folder(a->out, std::filesystem::path(a->out) / ".simulate.lock", lock))
+        return kExitBadInput;
       dem::RunOptions o;
       o.out_dir = a->out;
       o.scenario_fingerprint = file_fingerprint(a->scenario);

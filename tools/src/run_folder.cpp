@@ -1,5 +1,7 @@
 #include "run_folder.h"
 
+#include "cli_common.h"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -31,21 +33,27 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);  // (closing the descriptor releases the lock)
 }
 
-int remove_interrupted_writes(const fs::path& out) {
+bool hold_output_folder(const std::string& out, const fs::path& lock_file,
+                        std::optional<FolderLock>& lock) {
+  lock.emplace(lock_file);
+  if (!lock->held()) {
+    print_error(out, lock->reason(), "wait for the other run to end, or give another -o");
+    return false;
+  }
   static const std::regex temporary(R"(.+\.tmp\.([0-9]+(\.[0-9]+)?|png))");
-  int removed = 0;
   std::error_code ec;
   // (A folder that cannot be read is skipped: what it holds is not this run's to judge.)
   for (auto it =
            fs::recursive_directory_iterator(out, fs::directory_options::skip_permission_denied, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     std::error_code type_ec;
-    if (!it->is_regular_file(type_ec) || it->is_symlink(type_ec)) continue;
-    if (!std::regex_match(it->path().filename().string(), temporary)) continue;
+    if (it->symlink_status(type_ec).type() != fs::file_type::regular ||
+        !std::regex_match(it->path().filename().string(), temporary))
+      continue;
     std::error_code rm_ec;
-    if (fs::remove(it->path(), rm_ec)) ++removed;
+    fs::remove(it->path(), rm_ec);
   }
-  return removed;
+  return true;
 }
 
 }  // namespace rockclump_cli

@@ -5,6 +5,7 @@
 // Orchestration only.
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace rockclump_cli {
@@ -28,9 +29,12 @@ class FolderLock {
   std::string reason_;
 };
 
-// Inputs: the output folder, which the caller holds (FolderLock). Removes, anywhere under it,
-// the regular files named as a temporary of an interrupted write (NAME.tmp.DIGITS,
-// NAME.tmp.DIGITS.DIGITS, NAME.tmp.png) and nothing else. Returns how many it removed.
-int remove_interrupted_writes(const std::filesystem::path& out);
+// Inputs: the output folder as the user gave it, and its lock file. Holds the folder (`lock`
+// made from lock_file), then removes, anywhere under it, the regular files named as a
+// temporary of an interrupted write (NAME.tmp.DIGITS, NAME.tmp.DIGITS.DIGITS, NAME.tmp.png) and
+// nothing else. Returns false, having printed the one error line, when the folder is held by
+// another run or cannot be locked.
+bool hold_output_folder(const std::string& out, const std::filesystem::path& lock_file,
+                        std::optional<FolderLock>& lock);
 
 }  // namespace rockclump_cli
