@@ -225,37 +225,58 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
     same = new_to_old[p] == static_cast<int>(p);
   if (same) return {};
   const size_t nb = bodies_.size(), ns = local_.size();
-  std::vector<Body> bodies(nb);
-  std::vector<BodyFrame> frames(nb);
-  std::vector<char> active(nb), fixed(nb), lone(lone_.size() == nb ? nb : 0);
-  std::vector<Eigen::Vector3d> fixed_omega(nb);
-  std::vector<int> body_id(nb), sphere_id(ns), sphere_body(ns), old_to_new(ns);
-  std::vector<Eigen::Vector3d> local(ns), pos(ns), at_build(pos_at_build_.size() == ns ? ns : 0);
-  std::vector<double> radius(ns);
-  int k = 0;
-  for (size_t p = 0; p < nb; ++p) {
-    const int o = new_to_old[p];
-    bodies[p] = bodies_[o];
-    frames[p] = frames_[o];
-    active[p] = active_[o];
-    fixed[p] = fixed_[o], fixed_omega[p] = fixed_omega_[o];
-    if (!lone.empty()) lone[p] = lone_[o];
-    body_id[p] = body_id_[o];
-    bodies[p].first_sphere = k;
-    for (int j = bodies_[o].first_sphere; j < bodies_[o].first_sphere + bodies_[o].sphere_count;
-         ++j, ++k) {
-      old_to_new[j] = k;
-      local[k] = local_[j], pos[k] = pos_[j], radius[k] = radius_[j];
-      if (!at_build.empty()) at_build[k] = pos_at_build_[j];
-      sphere_id[k] = sphere_id_[j], sphere_body[k] = static_cast<int>(p);
+  // Into the arrays of the last reorder (kept, so a rebuild neither allocates nor clears them),
+  // then swapped in: each body and its spheres go to where the prefix of the sphere counts puts
+  // them, so the copies are independent and run on threads for many spheres (the pour of 20,000
+  // spheres reorders at most rebuilds; one thread copying while the other waited was a tenth of
+  // the wait on two threads).
+  ReorderArrays& o = reorder_;
+  o.bodies.resize(nb), o.frames.resize(nb), o.active.resize(nb), o.fixed.resize(nb);
+  o.lone.resize(lone_.size() == nb ? nb : 0), o.fixed_omega.resize(nb), o.body_id.resize(nb);
+  o.sphere_id.resize(ns), o.sphere_body.resize(ns), o.local.resize(ns), o.pos.resize(ns);
+  o.at_build.resize(pos_at_build_.size() == ns ? ns : 0), o.radius.resize(ns);
+  o.first.resize(nb + 1);
+  std::vector<int> old_to_new(ns);
+  o.first[0] = 0;
+  for (size_t p = 0; p < nb; ++p) o.first[p + 1] = o.first[p] + bodies_[new_to_old[p]].sphere_count;
+  auto copy = [&](size_t p0, size_t p1) {
+    for (size_t p = p0; p < p1; ++p) {
+      const int b = new_to_old[p];
+      o.bodies[p] = bodies_[b];
+      o.frames[p] = frames_[b];
+      o.active[p] = active_[b];
+      o.fixed[p] = fixed_[b], o.fixed_omega[p] = fixed_omega_[b];
+      if (!o.lone.empty()) o.lone[p] = lone_[b];
+      o.body_id[p] = body_id_[b];
+      int k = o.first[p];
+      o.bodies[p].first_sphere = k;
+      for (int j = bodies_[b].first_sphere; j < bodies_[b].first_sphere + bodies_[b].sphere_count;
+           ++j, ++k) {
+        old_to_new[j] = k;
+        o.local[k] = local_[j], o.pos[k] = pos_[j], o.radius[k] = radius_[j];
+        if (!o.at_build.empty()) o.at_build[k] = pos_at_build_[j];
+        o.sphere_id[k] = sphere_id_[j], o.sphere_body[k] = static_cast<int>(p);
+      }
     }
-  }
-  bodies_.swap(bodies), frames_.swap(frames), active_.swap(active), body_id_.swap(body_id);
-  fixed_.swap(fixed), fixed_omega_.swap(fixed_omega);
-  if (!lone.empty()) lone_.swap(lone);
-  local_.swap(local), pos_.swap(pos), radius_.swap(radius), sphere_id_.swap(sphere_id);
-  sphere_body_.swap(sphere_body);
-  if (!at_build.empty()) pos_at_build_.swap(at_build);
+  };
+  // Each range of the last cut copies the bodies that take its places, on its own thread when
+  // free: they are near the ones it drifted (the order is space's, at both rebuilds), and what
+  // it copies is in its core's cache when it next drifts them.
+  const std::vector<size_t>& cut = ranges_body_cut_;
+  const int threads = static_cast<int>(std::min<size_t>(threads_allowed(), 64));
+  if (threaded_bodies() && cut.size() == size_t(threads) + 1 && cut.back() == nb)
+    on_own_threads(threads, [&](int r) { copy(cut[r], cut[r + 1]); });
+  else if (threaded_bodies())
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nb, 512),
+                      [&](const tbb::blocked_range<size_t>& r) { copy(r.begin(), r.end()); });
+  else
+    copy(0, nb);
+  bodies_.swap(o.bodies), frames_.swap(o.frames), active_.swap(o.active);
+  body_id_.swap(o.body_id), fixed_.swap(o.fixed), fixed_omega_.swap(o.fixed_omega);
+  if (!o.lone.empty()) lone_.swap(o.lone);
+  local_.swap(o.local), pos_.swap(o.pos), radius_.swap(o.radius), sphere_id_.swap(o.sphere_id);
+  sphere_body_.swap(o.sphere_body);
+  if (!o.at_build.empty()) pos_at_build_.swap(o.at_build);
   for (size_t p = 0; p < nb; ++p) body_at_[body_id_[p]] = static_cast<int>(p);
   for (size_t j = 0; j < ns; ++j) sphere_at_[sphere_id_[j]] = static_cast<int>(j);
   return old_to_new;
@@ -1083,6 +1104,15 @@ void World::partition_pairs(int threads) {
   }
   cut[threads] = bodies_.size();
   ranges_hold_bodies_ = true;
+  if (!spatial_slots_) {
+    // Body i's accumulator is i: the cuts hold them when they lie within the ranges (this reads
+    // no body, where the loop below streams every one).
+    for (int q = 0; q < threads; ++q)
+      ranges_hold_bodies_ = ranges_hold_bodies_ &&
+                            (cut[q] == cut[q + 1] || (cut[q] >= size_t(ranges_[q].acc_begin) &&
+                                                      cut[q + 1] <= size_t(ranges_[q].acc_end)));
+    return;
+  }
   for (int q = 0; q < threads && ranges_hold_bodies_; ++q)
     for (size_t i = cut[q]; i < cut[q + 1] && ranges_hold_bodies_; ++i) {
       const Body& b = bodies_[i];

@@ -349,6 +349,16 @@ class World {
   // Keeps the bodies in the order new_to_old (of kept positions), their spheres with them;
   // returns each sphere's new kept position by its old one (empty: the order was kept).
   std::vector<int> reorder_bodies(const std::vector<int>& new_to_old);
+  // reorder_bodies's targets: the arrays the last reorder swapped out, and each body's first
+  // sphere in the new order.
+  struct ReorderArrays {
+    std::vector<Body> bodies;
+    std::vector<BodyFrame> frames;
+    std::vector<char> active, fixed, lone;
+    std::vector<Eigen::Vector3d> fixed_omega, local, pos, at_build;
+    std::vector<int> body_id, sphere_id, sphere_body, first;
+    std::vector<double> radius;
+  } reorder_;
   std::vector<int> index_order() const;  // new_to_old for index order
   std::vector<char> active_;
   std::vector<char> fixed_;                   // moves with its given velocities, no forces act
