@@ -1302,7 +1302,8 @@ void World::prepare_walls() {
   if (wall_lists_.size() < walls_.size()) wall_lists_.resize(walls_.size());
   if (moved_triangles_.size() < walls_.size()) moved_triangles_.resize(walls_.size());
   wall_views_.assign(walls_.size(), WallView{});
-  if (wall_order_owner_ != this) wall_order_.clear(), wall_order_passes_ = 0;
+  if (wall_order_owner_ != this)
+    wall_order_.clear(), wall_order_passes_ = 0, wall_history_in_order_ = false;
   for (size_t wi = 0; wi < walls_.size(); ++wi) {
     const Wall& w = walls_[wi];
     WallView& v = wall_views_[wi];
@@ -1565,9 +1566,20 @@ void World::finish_walls(size_t passes) {
   }
   // Contacts that ended this step lose their history (when every stored one was touched, none
   // ended: the common case of a bed at rest needs no pass over the store).
-  if (touched != wall_history_.size())
+  // A stored contact is one of the last step's (the map then held those only) or new in this
+  // one: the last step's list names those that ended, and walking it reads the contacts
+  // independently, where walking the map chases one node to the next. (The keys first: the
+  // list's pointers are not read once the erasing has begun.)
+  if (touched != wall_history_.size() && wall_history_in_order_) {
+    ended_walls_.clear();
+    for (const auto& [key, c] : wall_order_)
+      if (c->step != steps_) ended_walls_.push_back(key);
+    for (const uint64_t key : ended_walls_) wall_history_.erase(key);
+  } else if (touched != wall_history_.size()) {
     for (auto it = wall_history_.begin(); it != wall_history_.end();)
       it = it->second.step == steps_ ? std::next(it) : wall_history_.erase(it);
+  }
+  wall_history_in_order_ = true;
   // Every contact of this step is in the map still (those erased were not touched).
   std::swap(wall_order_, wall_order_next_);
   wall_order_owner_ = this;
@@ -1991,6 +2003,7 @@ void World::load_state(const State& s) {
   wall_history_.clear();
   wall_order_.clear();
   wall_order_passes_ = 0;
+  wall_history_in_order_ = false;
   for (const auto& [k, v] : s.wall_history) wall_history_[k] = WallContact{v, steps_};
 }
 

@@ -75,6 +75,59 @@ TEST(Collisions, TwoSphereObliqueCollisionConservesMomentumAndAngularMomentum) {
 // EPSD2 caps the rolling torque at mu_r R F_n = mu_r R m g. A sphere rolling without slip has
 // kinetic energy 0.7 m v0^2, and the torque does work mu_r m g per metre rolled, so it stops
 // after s = 0.7 v0^2 / (mu_r g).
+// A wall contact keeps no memory of an earlier one: a sphere that bounces off the floor, its
+// shear spring loaded when it lifts off, bounces the second time exactly as a sphere starting
+// where the first bounce left it, in a world that never saw the first. (Friction 10, the largest
+// allowed, so that the spring is cut back to mu F_n only in the impact's last steps: it is left
+// at 0.12 N, where a fresh spring gives 0.02 N in the first step. Kept history changes the second
+// rebound's speed by 7e-4 m/s and its spin by 0.18 rad/s.)
+TEST(Collisions, ASecondBounceOnTheFloorIsTheFirstBounceOfAFreshWorld) {
+  const double r = 0.01, dt = 1e-6;
+  auto world = [&] {
+    auto w = std::make_unique<dem::World>(
+        dem::ContactLaw::from_params(testdem::contact({{"normal", "linear"},
+                                                       {"kn_N_m", 1e5},
+                                                       {"ks_N_m", 1e5},
+                                                       {"damping_ratio", 0.0},
+                                                       {"friction", 10.0}})),
+        testdem::settings(dt));
+    w->add_wall(testdem::floor_plane(10.0));
+    return w;
+  };
+  auto touching = [](const dem::World& w) { return w.walls()[0].force_N.z() != 0; };
+  // Steps until a contact has begun and ended; the largest shear force it had.
+  auto bounce = [&](dem::World& w) {
+    double shear_N = 0;
+    while (!touching(w)) w.step();
+    while (touching(w)) {
+      shear_N = std::max(shear_N, w.walls()[0].force_N.head<2>().norm());
+      w.step();
+    }
+    return shear_N;
+  };
+  auto a = world();
+  auto spec =
+      dem::sphere_body({{Eigen::Vector3d::Zero(), r}}, 2610, Eigen::Vector3d(0, 0, r + 0.001));
+  spec.velocity_m_s = Eigen::Vector3d(0.2, 0, -0.3);
+  a->add_body(spec);
+  const double first_shear_N = bounce(*a);
+  // Where the first bounce left it, into a fresh world.
+  const dem::Body& b = a->bodies()[0];
+  auto fresh = world();
+  auto again = dem::sphere_body({{Eigen::Vector3d::Zero(), r}}, 2610, b.x);
+  again.orientation = b.q;
+  again.velocity_m_s = b.v;
+  again.angular_velocity_rad_s = b.omega();
+  fresh->add_body(again);
+  const double second_shear_N = bounce(*a), fresh_shear_N = bounce(*fresh);
+  const dem::Body &after = a->bodies()[0], &fresh_after = fresh->bodies()[0];
+  EXPECT_GT(first_shear_N, 1.0);  // the spring did load (3.6 N at most)
+  EXPECT_NEAR(second_shear_N, fresh_shear_N, 1e-6 * fresh_shear_N);
+  EXPECT_LT((after.v - fresh_after.v).norm(), 1e-9);
+  EXPECT_LT((after.omega() - fresh_after.omega()).norm(), 1e-6);
+  EXPECT_GT(after.omega().norm(), 1.0);  // (the bounces do spin it)
+}
+
 TEST(RollingResistance, RollingSphereStopsWithinThePredictedDistance) {
   const double r = 0.01, v0 = 0.5, mu_r = 0.1, g = 9.81;
   dem::Params c = testdem::contact({{"normal", "linear"},

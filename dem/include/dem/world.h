@@ -409,6 +409,10 @@ class World {
   // the same order step after step, so each is found by walking this list, not by hashing.
   std::vector<std::pair<uint64_t, WallContact*>> wall_order_, wall_order_next_;
   const World* wall_order_owner_ = nullptr;  // a copied world's list points into the original
+  // The map holds only wall_order_'s contacts and this step's new ones (finish_walls made both;
+  // false after a state is loaded or the list dropped); and the keys of those that ended.
+  bool wall_history_in_order_ = false;
+  std::vector<uint64_t> ended_walls_;
   // Verlet lists for walls that do not move, built with the neighbour list: the spheres within
   // reach (radius + skin) and, for triangle walls, each one's triangles within reach.
   struct WallList {
