@@ -262,13 +262,8 @@ std::vector<int> World::reorder_bodies(const std::vector<int>& new_to_old) {
   // Each range of the last cut copies the bodies that take its places, on its own thread when
   // free: they are near the ones it drifted (the order is space's, at both rebuilds), and what
   // it copies is in its core's cache when it next drifts them.
-  const std::vector<size_t>& cut = ranges_body_cut_;
-  const int threads = static_cast<int>(std::min<size_t>(threads_allowed(), 64));
-  if (threaded_bodies() && cut.size() == size_t(threads) + 1 && cut.back() == nb)
-    on_own_threads(threads, [&](int r) { copy(cut[r], cut[r + 1]); });
-  else if (threaded_bodies())
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, nb, 512),
-                      [&](const tbb::blocked_range<size_t>& r) { copy(r.begin(), r.end()); });
+  if (threaded_bodies())
+    over_body_parts([&](size_t p0, size_t p1, size_t) { copy(p0, p1); });
   else
     copy(0, nb);
   bodies_.swap(o.bodies), frames_.swap(o.frames), active_.swap(o.active);
@@ -778,19 +773,50 @@ void World::compute_forces(double kick_s, bool bodies_loaded, bool defer_close) 
     close_pending_ = true;
     return;
   }
+  // On an energy-check step each body's kinetic and potential energy too, while it is in cache
+  // (summed in body order by check_energy, as a pass of its own would).
+  const bool energy = energy_step();
+  if (energy) body_ke_J_.resize(bodies_.size()), body_mgx_J_.resize(bodies_.size());
+  auto close = [&](size_t i0, size_t i1) {
+    bool ok = true;
+    for (size_t i = i0; i < i1; ++i) ok = close_body(i, kick_s) && ok;
+    for (size_t i = i0; i < i1 && energy; ++i) {
+      body_ke_J_[i] = bodies_[i].kinetic_energy_J();
+      body_mgx_J_[i] = bodies_[i].mass_kg * settings_.gravity_m_s2.dot(bodies_[i].x);
+    }
+    return ok;
+  };
   bool finite = true;
   if (threaded_bodies()) {
-    finite = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, bodies_.size(), 512), true,
-        [&](const tbb::blocked_range<size_t>& r, bool ok) {
-          for (size_t i = r.begin(); i < r.end(); ++i) ok = close_body(i, kick_s) && ok;
-          return ok;
-        },
-        [](bool x, bool y) { return x && y; });
+    std::vector<char> ok(body_parts(), 1);
+    over_body_parts([&](size_t i0, size_t i1, size_t part) { ok[part] = close(i0, i1); });
+    for (const char c : ok) finite = finite && c;
   } else {
-    for (size_t i = 0; i < bodies_.size(); ++i) finite = close_body(i, kick_s) && finite;
+    finite = close(0, bodies_.size());
   }
+  energies_step_ = energy ? steps_ : -1;
   if (!finite) throw_non_finite();
+}
+
+size_t World::body_parts() const {
+  const size_t threads = std::min<size_t>(threads_allowed(), 64), nb = bodies_.size();
+  const std::vector<size_t>& cut = ranges_body_cut_;
+  return cut.size() == threads + 1 && cut.back() == nb ? threads : (nb + 511) / 512;
+}
+
+void World::over_body_parts(const std::function<void(size_t, size_t, size_t)>& f) {
+  // Each range of the pair pass's last cut on its own thread when free: its bodies are in that
+  // core's cache (its pairs, and its close and drift when they run in the ranges). Else in
+  // blocks of 512 on any thread.
+  const size_t threads = std::min<size_t>(threads_allowed(), 64), nb = bodies_.size();
+  const std::vector<size_t>& cut = ranges_body_cut_;
+  if (cut.size() == threads + 1 && cut.back() == nb) {
+    on_own_threads(static_cast<int>(threads), [&](int r) { f(cut[r], cut[r + 1], r); });
+    return;
+  }
+  const size_t parts = (nb + 511) / 512;
+  tbb::parallel_for(size_t(0), parts,
+                    [&](size_t p) { f(p * 512, std::min(nb, (p + 1) * 512), p); });
 }
 
 bool World::close_body(size_t i, double kick_s) {
@@ -1780,12 +1806,10 @@ void World::step_once(bool more_follow) {  // (its callers have started the worl
     ahead_.done = false;
     ++steps_closed_in_ranges_;
   } else if (threaded_bodies()) {
-    done = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, bodies_.size(), 512), Pass{},
-        [&](const tbb::blocked_range<size_t>& r, Pass p) { return pass(r.begin(), r.end(), p); },
-        [](Pass x, Pass y) {
-          return Pass{std::max(x.worst, y.worst), x.finite && y.finite};
-        });
+    std::vector<Pass> parts(body_parts());
+    over_body_parts([&](size_t i0, size_t i1, size_t part) { parts[part] = pass(i0, i1, Pass{}); });
+    for (const Pass& p : parts)
+      done.worst = std::max(done.worst, p.worst), done.finite = done.finite && p.finite;
   } else {
     done = pass(0, bodies_.size(), Pass{});
   }
@@ -1836,7 +1860,16 @@ double World::elastic_energy_J() const { return wall_elastic_J_ + pair_elastic_J
 void World::check_energy() {
   // The contacts' springs count with gravity's potential: a bed unloaded (a clump removed, a
   // tube withdrawn) gives back what they held as motion.
-  const double ke = kinetic_energy_J(), pe = potential_energy_J() + elastic_energy_J();
+  double ke = 0, pe = 0;
+  if (energies_step_ == steps_) {  // (taken by the close; in body order, as the passes would)
+    for (size_t i = 0; i < bodies_.size(); ++i)
+      if (active_[i] && !fixed_[i]) ke += body_ke_J_[i];
+    for (size_t i = 0; i < bodies_.size(); ++i)
+      if (active_[i] && !fixed_[i]) pe -= body_mgx_J_[i];
+  } else {
+    ke = kinetic_energy_J(), pe = potential_energy_J();
+  }
+  pe += elastic_energy_J();
   // A wall that appears can push bodies without a velocity of its own: start the budget again.
   int present = 0;
   for (const Wall& w : walls_) present += time_ >= w.start_s && time_ < w.end_s;

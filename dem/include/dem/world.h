@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <unordered_map>
@@ -331,6 +332,12 @@ class World {
   static constexpr double kCutAccumulatorWeight = 2.4, kCutTouchingWeight = 3;
   static constexpr int kRecutSteps = 64;  // steps between checks of the measured balance
   bool threaded_bodies() const;
+  // Runs f(i0, i1, part) over the bodies in body_parts() parts, on threads.
+  size_t body_parts() const;
+  void over_body_parts(const std::function<void(size_t, size_t, size_t)>& f);
+  // Each body's kinetic energy and m g . x, taken by the close of step energies_step_.
+  std::vector<double> body_ke_J_, body_mgx_J_;
+  int64_t energies_step_ = -1;
   static size_t threads_allowed();                                   // TBB's current limit
   void load_body(size_t i, const Eigen::Vector3d* omega = nullptr);  // omega: when known
   Eigen::Vector3d wall_point_velocity(const Wall& w, const Eigen::Vector3d& x) const;
