@@ -487,28 +487,39 @@ void World::rebuild_neighbours() {
     if (cid[k] >= 0) order[fill[cid[k]]++] = k;
   // The pairs: each within reach once (c < s in cell order). On threads for many spheres, each
   // a run of cells into its own list, joined in cell order: the same list as one pass makes.
+  // The spheres' centres, radii and bodies in cell order, so the search reads runs of them.
+  // (The three cells along x of a neighbouring row are consecutive in cell order, so their
+  // spheres are one run: nine runs per sphere, not 27 cells. Which pairs are found does not
+  // depend on the order they are found in, and the list is sorted below.)
+  const int listed = head[ncell];
+  std::vector<Eigen::Vector4d> cell_x(listed);
+  std::vector<int> cell_body(listed);
+  for (int c = 0; c < listed; ++c) {
+    const int k = order[c];
+    cell_x[c] << pos_[k], radius_[k];
+    cell_body[c] = sphere_body_[k];
+  }
   auto search = [&](int c0, int c1, std::vector<Pair>& out) {
     for (int c = c0; c < c1; ++c) {
-      const int k = order[c];
-      const Eigen::Vector3i cc = cell_of(pos_[k]);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const Eigen::Vector3i o = cc + Eigen::Vector3i(dx, dy, dz);
-            if ((o.array() < 0).any() || (o.array() >= dims.array()).any()) continue;
-            const int oc = o.x() + dims.x() * (o.y() + dims.y() * o.z());
-            for (int s = std::max(head[oc], c + 1); s < head[oc + 1]; ++s) {
-              const int j = order[s];
-              if (sphere_body_[j] == sphere_body_[k]) continue;
-              const double reach = radius_[k] + radius_[j] + skin_;
-              if ((pos_[j] - pos_[k]).squaredNorm() > reach * reach) continue;
-              out.push_back(sphere_id_[k] < sphere_id_[j] ? Pair{k, j, 0, 0, false}
-                                                          : Pair{j, k, 0, 0, false});
-            }
+      const Eigen::Vector3d pk = cell_x[c].head<3>();
+      const Eigen::Vector3i cc = cell_of(pk);
+      const int x0 = std::max(cc.x() - 1, 0), x1 = std::min(cc.x() + 1, dims.x() - 1);
+      const double rk = cell_x[c][3];
+      const int bk = cell_body[c];
+      for (int z = std::max(cc.z() - 1, 0); z <= std::min(cc.z() + 1, dims.z() - 1); ++z)
+        for (int y = std::max(cc.y() - 1, 0); y <= std::min(cc.y() + 1, dims.y() - 1); ++y) {
+          const int row = dims.x() * (y + dims.y() * z);
+          for (int s = std::max(head[row + x0], c + 1); s < head[row + x1 + 1]; ++s) {
+            if (cell_body[s] == bk) continue;
+            const double reach = rk + cell_x[s][3] + skin_;
+            if ((cell_x[s].head<3>() - pk).squaredNorm() > reach * reach) continue;
+            const int k = order[c], j = order[s];
+            out.push_back(sphere_id_[k] < sphere_id_[j] ? Pair{k, j, 0, 0, false}
+                                                        : Pair{j, k, 0, 0, false});
           }
+        }
     }
   };
-  const int listed = head[ncell];
   const bool threaded =
       threads_allowed() > 1 && static_cast<size_t>(listed) >= settings_.parallel_min_spheres;
   if (threaded) {
