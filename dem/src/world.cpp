@@ -1175,7 +1175,7 @@ bool World::pair_pass_threaded(double kick_s) {
   cross_force_.resize(cross_.size());
   const int H = law_.history_size();
   // The pairs that reach into range q (its incoming) are computed by whichever range first
-  // asks: q itself as it starts, or a range that owns some of them when it comes to them. A
+  // asks: a range that owns some of them as it starts, or q itself as it starts. A
   // range that asks for pairs another is computing waits for it to finish, and the one
   // computing waits on nothing, so no wait can close a cycle; and a range's bodies drift only
   // after its pairs with later ranges are done. (They were computed in a parallel pass of
@@ -1235,6 +1235,11 @@ bool World::pair_pass_threaded(double kick_s) {
     } busy{std::chrono::steady_clock::now(), busy_s[r]};
     {
       const PairRange& R = ranges_[r];
+      // Its pairs into later ranges first: they are in its stretch of the list (their flags and
+      // histories), and the later range does its wall contacts meanwhile. (Computed by the later
+      // range as it started, they were written into this range's lines of the list by the other
+      // core every step: the pour on two threads took 1 % longer, the dense bed 1.6 %.)
+      for (const int q : R.cross_groups) ensure_group(q);
       if (walls_in_ranges) wall_pass(threads, r);
       ensure_group(r);
       for (const size_t c : R.incoming) {  // this range's accumulator is the second
