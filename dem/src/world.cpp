@@ -1218,6 +1218,8 @@ bool World::pair_pass_threaded(double kick_s) {
   const bool fuse = kick_s > 0 && ranges_hold_bodies_ && !energy;
   std::array<double, 64> busy_s{};
   std::array<AheadPass, 64> parts;
+  if (early_pairs_.size() < size_t(threads))
+    early_pairs_.resize(threads), early_forces_.resize(threads);
   const std::vector<size_t>& cut = ranges_body_cut_;
   auto add = [&](const Pair& p, const PairForce& f, bool side_a, bool side_b) {
     const int ia = slot_const_[p.a].kin, ib = slot_const_[p.b].kin;
@@ -1241,7 +1243,34 @@ bool World::pair_pass_threaded(double kick_s) {
       // core every step: the pour on two threads took 1 % longer, the dense bed 1.6 %.)
       for (const int q : R.cross_groups) ensure_group(q);
       if (walls_in_ranges) wall_pass(threads, r);
-      ensure_group(r);
+      // While an earlier range computes the pairs reaching into this one, this one computes the
+      // forces of the first stretches of its own list that reach into no other range. They are
+      // added after the incoming, in pair order, as they would have been: a force does not
+      // depend on the sums. (It waited there: 0.38 s of the pour's 20,000 steps.)
+      std::vector<size_t>& early = early_pairs_[r];
+      std::vector<PairForce>& early_f = early_forces_[r];
+      early.clear(), early_f.clear();
+      size_t n_start = R.begin;
+      {
+        if (group[r].load(std::memory_order_acquire) == 0) ensure_group(r);  // (none is at it)
+        size_t touching[kPairChunk], next = 0;
+        while (group[r].load(std::memory_order_acquire) != 2) {
+          const size_t n1 = std::min(n_start + kPairChunk, R.end);
+          while (next < R.own_cross.size() && cross_[R.own_cross[next]] < n_start) ++next;
+          if (energy || n_start >= R.end ||
+              (next < R.own_cross.size() && cross_[R.own_cross[next]] < n1)) {
+            std::this_thread::yield();
+            continue;
+          }
+          const size_t k = touching_pairs(n_start, n1, touching);
+          early.insert(early.end(), touching, touching + k);
+          early_f.resize(early.size());
+          for (size_t b0 = 0; b0 < k; b0 += kContactBatch)
+            pair_contacts(touching + b0, std::min(kContactBatch, k - b0),
+                          early_f.data() + early.size() - k + b0);
+          n_start = n1;
+        }
+      }
       for (const size_t c : R.incoming) {  // this range's accumulator is the second
         const PairForce& f = cross_force_[c];
         if (!f.active) continue;
@@ -1249,16 +1278,17 @@ bool World::pair_pass_threaded(double kick_s) {
         const bool a_second = slot_const_[p.a].kin >= R.acc_begin;
         add(p, f, a_second, !a_second);
       }
+      for (size_t e = 0; e < early.size(); ++e) add(pairs_[early[e]], early_f[e], true, true);
       // In batches: the pairs of a batch that reach into a later range are their group's;
       // the others are computed together, then all are added in pair order. A stretch of the
       // list with no such pair (most of them) goes as the serial pass goes: its bookkeeping per
       // contact made one range's pass 6 % slower than the serial pass (the dense bed, the pass
       // forced onto one range).
       PairForce f[kContactBatch];
-      size_t touching[kPairChunk], own[kContactBatch], next = 0, count = 0;
+      size_t touching[kPairChunk], own[kContactBatch], next = 0, count = early.size();
       const size_t crossing = R.own_cross.size();
       bool groups_ready = false;
-      for (size_t n0 = R.begin; n0 < R.end; n0 += kPairChunk) {
+      for (size_t n0 = n_start; n0 < R.end; n0 += kPairChunk) {
         const size_t n1 = std::min(n0 + kPairChunk, R.end);
         while (next < crossing && cross_[R.own_cross[next]] < n0) ++next;
         const bool plain = !energy && (next == crossing || cross_[R.own_cross[next]] >= n1);

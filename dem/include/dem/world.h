@@ -251,6 +251,10 @@ class World {
     bool active;
   };
   static constexpr size_t kPairChunk = 256;
+  // Per range of the threaded pass: the touching pairs of its own list computed while it waited
+  // for its incoming pairs, and their forces.
+  std::vector<std::vector<size_t>> early_pairs_;
+  std::vector<std::vector<PairForce>> early_forces_;
   static constexpr size_t kWallPrefetch = 8;           // listed spheres ahead, in the wall pass
   static constexpr size_t kPairPrefetch = 16;          // pairs ahead, in the touching test
   static constexpr size_t kPrefetchMinSpheres = 4096;  // fewer: the arrays are in cache
