@@ -487,33 +487,24 @@ void World::rebuild_neighbours() {
     if (cid[k] >= 0) order[fill[cid[k]]++] = k;
   // The pairs: each within reach once (c < s in cell order). On threads for many spheres, each
   // a run of cells into its own list, joined in cell order: the same list as one pass makes.
-  // The spheres' centres, radii and bodies in cell order, so the search reads runs of them.
   // (The three cells along x of a neighbouring row are consecutive in cell order, so their
-  // spheres are one run: nine runs per sphere, not 27 cells. Which pairs are found does not
-  // depend on the order they are found in, and the list is sorted below.)
+  // spheres are one run of `order`: nine runs per sphere, not 27 cells. Which pairs are found
+  // does not depend on the order they are found in, and the list is sorted below.)
   const int listed = head[ncell];
-  std::vector<Eigen::Vector4d> cell_x(listed);
-  std::vector<int> cell_body(listed);
-  for (int c = 0; c < listed; ++c) {
-    const int k = order[c];
-    cell_x[c] << pos_[k], radius_[k];
-    cell_body[c] = sphere_body_[k];
-  }
   auto search = [&](int c0, int c1, std::vector<Pair>& out) {
     for (int c = c0; c < c1; ++c) {
-      const Eigen::Vector3d pk = cell_x[c].head<3>();
+      const int k = order[c];
+      const Eigen::Vector3d pk = pos_[k];
       const Eigen::Vector3i cc = cell_of(pk);
       const int x0 = std::max(cc.x() - 1, 0), x1 = std::min(cc.x() + 1, dims.x() - 1);
-      const double rk = cell_x[c][3];
-      const int bk = cell_body[c];
       for (int z = std::max(cc.z() - 1, 0); z <= std::min(cc.z() + 1, dims.z() - 1); ++z)
         for (int y = std::max(cc.y() - 1, 0); y <= std::min(cc.y() + 1, dims.y() - 1); ++y) {
           const int row = dims.x() * (y + dims.y() * z);
           for (int s = std::max(head[row + x0], c + 1); s < head[row + x1 + 1]; ++s) {
-            if (cell_body[s] == bk) continue;
-            const double reach = rk + cell_x[s][3] + skin_;
-            if ((cell_x[s].head<3>() - pk).squaredNorm() > reach * reach) continue;
-            const int k = order[c], j = order[s];
+            const int j = order[s];
+            if (sphere_body_[j] == sphere_body_[k]) continue;
+            const double reach = radius_[k] + radius_[j] + skin_;
+            if ((pos_[j] - pk).squaredNorm() > reach * reach) continue;
             out.push_back(sphere_id_[k] < sphere_id_[j] ? Pair{k, j, 0, 0, false}
                                                         : Pair{j, k, 0, 0, false});
           }
@@ -809,23 +800,25 @@ void World::compute_forces(double kick_s, bool bodies_loaded, bool defer_close) 
   if (!finite) throw_non_finite();
 }
 
+bool World::body_cut_fits() const {
+  const size_t threads = std::min<size_t>(threads_allowed(), 64);
+  return ranges_body_cut_.size() == threads + 1 && ranges_body_cut_.back() == bodies_.size();
+}
+
 size_t World::body_parts() const {
-  const size_t threads = std::min<size_t>(threads_allowed(), 64), nb = bodies_.size();
-  const std::vector<size_t>& cut = ranges_body_cut_;
-  return cut.size() == threads + 1 && cut.back() == nb ? threads : (nb + 511) / 512;
+  return body_cut_fits() ? std::min<size_t>(threads_allowed(), 64) : (bodies_.size() + 511) / 512;
 }
 
 void World::over_body_parts(const std::function<void(size_t, size_t, size_t)>& f) {
   // Each range of the pair pass's last cut on its own thread when free: its bodies are in that
   // core's cache (its pairs, and its close and drift when they run in the ranges). Else in
   // blocks of 512 on any thread.
-  const size_t threads = std::min<size_t>(threads_allowed(), 64), nb = bodies_.size();
   const std::vector<size_t>& cut = ranges_body_cut_;
-  if (cut.size() == threads + 1 && cut.back() == nb) {
-    on_own_threads(static_cast<int>(threads), [&](int r) { f(cut[r], cut[r + 1], r); });
+  if (body_cut_fits()) {
+    on_own_threads(static_cast<int>(cut.size() - 1), [&](int r) { f(cut[r], cut[r + 1], r); });
     return;
   }
-  const size_t parts = (nb + 511) / 512;
+  const size_t nb = bodies_.size(), parts = (nb + 511) / 512;
   tbb::parallel_for(size_t(0), parts,
                     [&](size_t p) { f(p * 512, std::min(nb, (p + 1) * 512), p); });
 }

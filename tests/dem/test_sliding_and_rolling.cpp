@@ -72,9 +72,6 @@ TEST(Collisions, TwoSphereObliqueCollisionConservesMomentumAndAngularMomentum) {
   EXPECT_GT((w.bodies()[1].v - b.velocity_m_s).norm(), 0.1) << "they did collide";
 }
 
-// EPSD2 caps the rolling torque at mu_r R F_n = mu_r R m g. A sphere rolling without slip has
-// kinetic energy 0.7 m v0^2, and the torque does work mu_r m g per metre rolled, so it stops
-// after s = 0.7 v0^2 / (mu_r g).
 // A wall contact keeps no memory of an earlier one: a sphere that bounces off the floor, its
 // shear spring loaded when it lifts off, bounces the second time exactly as a sphere starting
 // where the first bounce left it, in a world that never saw the first. (Friction 10, the largest
@@ -128,6 +125,9 @@ TEST(Collisions, ASecondBounceOnTheFloorIsTheFirstBounceOfAFreshWorld) {
   EXPECT_GT(after.omega().norm(), 1.0);  // (the bounces do spin it)
 }
 
+// EPSD2 caps the rolling torque at mu_r R F_n = mu_r R m g. A sphere rolling without slip has
+// kinetic energy 0.7 m v0^2, and the torque does work mu_r m g per metre rolled, so it stops
+// after s = 0.7 v0^2 / (mu_r g).
 TEST(RollingResistance, RollingSphereStopsWithinThePredictedDistance) {
   const double r = 0.01, v0 = 0.5, mu_r = 0.1, g = 9.81;
   dem::Params c = testdem::contact({{"normal", "linear"},

@@ -336,7 +336,9 @@ class World {
   static constexpr double kCutAccumulatorWeight = 2.4, kCutTouchingWeight = 3;
   static constexpr int kRecutSteps = 64;  // steps between checks of the measured balance
   bool threaded_bodies() const;
-  // Runs f(i0, i1, part) over the bodies in body_parts() parts, on threads.
+  // Runs f(i0, i1, part) over the bodies in body_parts() parts, on threads: the ranges of the
+  // pair pass's last cut when it fits these bodies and threads (body_cut_fits), else blocks.
+  bool body_cut_fits() const;
   size_t body_parts() const;
   void over_body_parts(const std::function<void(size_t, size_t, size_t)>& f);
   // Each body's kinetic energy and m g . x, taken by the close of step energies_step_.
