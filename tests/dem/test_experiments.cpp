@@ -96,23 +96,26 @@ TEST(Experiments, TheAngleOfReposeRisesWithFriction) {
   EXPECT_GT(high, low + 4) << low << " " << high;
 }
 
-TEST(Experiments, TheBulkStiffnessRisesNearlyInProportionToKnOverAnEightfoldRange) {
+TEST(Experiments, TheBulkStiffnessIsProportionalToKnOverAnEightfoldRangeWithinItsSeedNoise) {
   // The study found the bulk stiffness linear in the particle stiffness (0.17 to 9 MN/m). With
-  // linear springs and a contact network that did not change, it would be proportional to kn
-  // (log slope 1); the rearrangements under each load step do not scale with kn and take some
-  // of it off. A sample of 60 clumps carries the lid on a handful of them, so one packing's
-  // stiffness scatters by 30 to 54 % from seed to seed: the means of eight seeds at each end of
-  // an eightfold range are compared, which fixes the log slope to about 0.08 (one standard
-  // error). Measured on 2026-12-24 (eight seeds each, kN/m): 65 at kn = 0.155 MN/m, 93 at 0.31,
-  // 160 at 0.62, 354 at 1.24, 753 at 2.48; a log slope of 0.81 from 0.155 to 1.24.
+  // linear springs and a contact network that does not change with kn, it is proportional to kn:
+  // a log slope of 1. A sample of 60 clumps carries the lid on a handful of them, so one
+  // packing's stiffness scatters by 30 to 54 % from seed to seed, and the seeds' packings at two
+  // kn are not alike enough to pair: the means of eight seeds at each end of an eightfold range
+  // are compared, which fixes the log slope to about 0.12 (one standard error); 0.75 to 1.25
+  // tells proportionality from a square root or a square. Measured on 2026-12-24 (eight seeds
+  // each, kN/m): 65 at kn = 0.155 MN/m, 93 at 0.31, 160 at 0.62, 354 at 1.24, 753 at 2.48; a log
+  // slope of 1.01 from 0.31 to 2.48. Softer than that it falls less than kn (K / kn 0.42 at
+  // 0.155 MN/m against 0.26 to 0.30 from 0.31 up), which these runs do not explain
+  // (docs/experiments.md).
   const auto r1 =
-      run("compression", props({{"contact.kn_N_m", 1.55e5}, {"contact.ks_N_m", 1.55e5}}), 60, 8);
+      run("compression", props({{"contact.kn_N_m", 3.1e5}, {"contact.ks_N_m", 3.1e5}}), 60, 8);
   const auto r2 =
-      run("compression", props({{"contact.kn_N_m", 1.24e6}, {"contact.ks_N_m", 1.24e6}}), 60, 8);
+      run("compression", props({{"contact.kn_N_m", 2.48e6}, {"contact.ks_N_m", 2.48e6}}), 60, 8);
   const double k1 = r1.scalar("bulk_stiffness_N_m"), k2 = r2.scalar("bulk_stiffness_N_m");
   const double log_slope = std::log(k2 / k1) / std::log(8.0);
-  EXPECT_GT(log_slope, 0.6) << k1 << " " << k2;
-  EXPECT_LT(log_slope, 1.1) << k1 << " " << k2;
+  EXPECT_GT(log_slope, 0.75) << k1 << " " << k2;
+  EXPECT_LT(log_slope, 1.25) << k1 << " " << k2;
 }
 
 TEST(Experiments, TheSlidingTesterReturnsTheWallFrictionItWasGivenWithinFivePercent) {
