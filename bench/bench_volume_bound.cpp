@@ -13,7 +13,8 @@
 // column integrals as the fit's report), so the grid only guides the search.
 // The grid is L/40: fine enough at N = 10 (spheres of about L/4), too coarse to improve on the
 // fit at N = 35 and above (there the search only returns the fit), so the default is N = 10.
-// Usage: bench_volume_bound [N...]   (default 10; about 3 minutes on two cores)
+// Usage: [STARTS=K] [HOPS=K] bench_volume_bound [N...]   (default 10; about 3 minutes on two
+// cores)
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -187,6 +188,13 @@ int main(int argc, char** argv) {
     Ns.push_back(
         static_cast<int>(benchargs::integer(argv[i], 1, 1000, "bench_volume_bound [N...]")));
   if (Ns.empty()) Ns = {10};
+  // STARTS=K random starts (default 12 at N <= 10, 4 at 35, 2 above) and HOPS=K searches from
+  // the best so far shaken (default 0), for a longer search.
+  auto env_count = [](const char* name, int fallback) {
+    const char* v = std::getenv(name);
+    return v ? static_cast<int>(benchargs::integer(v, 0, 10000, name)) : fallback;
+  };
+  const int starts = env_count("STARTS", -1), hops = env_count("HOPS", 0);
   // Half the CLUMP code's figures (|net|, its spheres inside): 12-22 % at N = 10, 7-15 % at 35,
   // 1-6 % at 75, over its shapes. Which figure is which shape is not given, so the goal for any
   // one shape lies between half the smallest and half the largest.
@@ -202,13 +210,28 @@ int main(int argc, char** argv) {
       const auto fit = shapefit::spheres_in_scan_frame(shapefit::fit_clump(shape.mesh, o).clump);
       const double fit_me = missing_plus_excess(fit, shape.mesh);
       double best = fit_me;
-      const int random_starts = n <= 10 ? 12 : n <= 35 ? 4 : 2;
-      for (int k = 0; k <= random_starts; ++k) {
-        const auto start = k == 0 ? fit : random_start(s, n, 1000u * n + k);
-        best = std::min(best, missing_plus_excess(search(s, start), shape.mesh));
+      std::vector<clumplib::Sphere> best_spheres = fit;
+      auto consider = [&](const std::vector<clumplib::Sphere>& start) {
+        const auto found = search(s, start);
+        const double me = missing_plus_excess(found, shape.mesh);
+        if (me < best) best = me, best_spheres = found;
+      };
+      const int random_starts = starts >= 0 ? starts : n <= 10 ? 12 : n <= 35 ? 4 : 2;
+      for (int k = 0; k <= random_starts; ++k)
+        consider(k == 0 ? fit : random_start(s, n, 1000u * n + k));
+      // Hops: the best so far, shaken (centres by 3 % of L, radii by 5 %), searched again.
+      std::mt19937_64 rng(77u * n);
+      std::normal_distribution<double> normal(0.0, 1.0);
+      for (int k = 0; k < hops; ++k) {
+        std::vector<clumplib::Sphere> shaken = best_spheres;
+        for (auto& sp : shaken) {
+          for (int a = 0; a < 3; ++a) sp.centre_m[a] += 0.03 * s.L_m * normal(rng);
+          sp.radius_m *= std::max(0.5, 1 + 0.05 * normal(rng));
+        }
+        consider(shaken);
       }
       std::printf("%-22s %4d %10.2f %17.2f %7d %5.1f - %4.1f\n", shape.name.c_str(), n, fit_me,
-                  best, random_starts + 1, goal_lo(n), goal_hi(n));
+                  best, random_starts + 1 + hops, goal_lo(n), goal_hi(n));
       std::fflush(stdout);
     }
   }
