@@ -322,6 +322,11 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
   EXPECT_EQ(
       refusal("tunnel", settings({{"bed", std::string("layered")}, {"middle_layer_mm", 20.0}})),
       "--set middle_layer_mm: must be between 50 and 300");
+  EXPECT_EQ(refusal("tunnel", settings({{"reduce", std::string("depth")}})),
+            "--set reduce: unknown reduction 'depth'");
+  EXPECT_EQ(refusal("tunnel", settings({{"axis", std::string("vertical")},
+                                        {"reduce", std::string("width")}})),
+            "--set reduce: is for axis=horizontal");
   EXPECT_EQ(refusal("fill", settings({{"bed", std::string("layered")}})),
             "--set bed: unknown key 'bed'");
   EXPECT_EQ(refusal("compression", settings({{"lever_ratio", 0.0}})),
@@ -350,6 +355,21 @@ TEST(LayeredBed, WithADeepScaledLayerItKeepsA15mmTunnelFullyVisibleMoreOftenThan
   EXPECT_GT(layered.scalar("free_fraction"), 0.9);  // the mean of the three beds
   // Few clumps of the top layer reached the tube through the deeper scaled layer.
   EXPECT_LT(layered.scalar("top_layer_clumps_by_tube"), 5);
+}
+
+// A reduced bed narrowed across its tunnel is as long as the study's and as wide as the
+// shortened bed is long: the same clumps in the other direction.
+TEST(Experiments, AReducedBedNarrowedAcrossItsTunnelKeepsTheStudysLength) {
+  const auto shortened = tunnel("scaled", 30, 1, 1);
+  const auto narrowed = tunnel(settings({{"bed", std::string("scaled")},
+                                         {"diameter_mm", 30.0},
+                                         {"reduce", std::string("width")}}),
+                               1, 1);
+  EXPECT_DOUBLE_EQ(shortened.scalar("box_width_m"), 0.3);
+  EXPECT_DOUBLE_EQ(narrowed.scalar("box_length_m"), 0.3);
+  EXPECT_LT(shortened.scalar("box_length_m"), 0.25);
+  EXPECT_DOUBLE_EQ(narrowed.scalar("box_width_m"), shortened.scalar("box_length_m"));
+  EXPECT_GT(narrowed.scalar("bed_clumps"), 4);
 }
 
 TEST(Experiments, ATubeStandingInAScaledBedKeepsItsSpaceFreeUntilItIsWithdrawn) {

@@ -49,6 +49,7 @@ struct Setup {
   int steps = 6;
   double tube_friction = 0.0;
   double middle_layer_m = kLayer_m;  // the layered bed's scaled layer
+  std::string reduce = "length";     // what --particles cuts of a horizontal bed
 };
 
 Setup read_setup(const Params& p) {
@@ -60,6 +61,7 @@ Setup read_setup(const Params& p) {
   s.steps = static_cast<int>(p.whole_number("steps", s.steps, 1, 12));
   s.tube_friction = p.number("tube_friction", s.tube_friction);
   s.middle_layer_m = p.number("middle_layer_mm", 1000 * s.middle_layer_m) / 1000;
+  s.reduce = p.text("reduce", s.reduce);
   auto bad = [&](const std::string& key, const std::string& what, const std::string& hint) {
     throw DemError(p.where_of(key) + ": " + what, hint);
   };
@@ -85,6 +87,11 @@ Setup read_setup(const Params& p) {
   if (!(s.middle_layer_m >= 0.05 && s.middle_layer_m <= 0.3))
     bad("middle_layer_mm", "must be between 50 and 300",
         "the study's is 100, about one scaled clump deep");
+  if (s.reduce != "length" && s.reduce != "width")
+    bad("reduce", "unknown reduction '" + s.reduce + "'",
+        "length (shorter along the tunnel, the default) or width (narrower across it)");
+  if (p.has("reduce") && s.axis != "horizontal")
+    bad("reduce", "is for axis=horizontal", "a reduced vertical bed is narrowed around its tube");
   if (s.bed == "layered" && s.axis != "horizontal")
     bad("bed", "the layered bed is for horizontal tunnels", "use bed=annular for vertical ones");
   if (s.bed == "annular" && (s.axis != "vertical" || s.method != "tube"))
@@ -183,7 +190,9 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   // horizontal tunnel (so its cross-section, layers and tube stay the study's), or narrowed
   // around a vertical one, to hold about that many clumps of the real bed. A shortened bed is
   // never shorter than 2.2 mean bounding radii of a scaled clump, whatever the bed, so that the
-  // scaled clumps fit and the beds compare at one --particles.
+  // scaled clumps fit and the beds compare at one --particles. With reduce=width a horizontal
+  // bed is narrowed across the tunnel instead, to the same bounds, and keeps the study's length:
+  // a short tunnel is easier to see through.
   const double W = d > 0.06 + 1e-9 ? kBoxLarge_m : kBox_m;
   const int full = static_cast<int>(std::ceil(W * W * kBedHeight_m * kSolidFraction / v_real));
   double D_outer = 0;  // the annulus's outer tube: one scaled clump wide
@@ -194,13 +203,20 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
   if (o.particles > 0) {
     const double f = std::min(1.0, static_cast<double>(o.particles) / full);
     if (horizontal) {
-      Lx = std::max(W * f, 2.2 * kScaled * rb_real);
+      (su.reduce == "width" ? Ly : Lx) = std::max(W * f, 2.2 * kScaled * rb_real);
     } else {
       const double around = 2.2 * rb_real * (su.bed == "real" ? 1.0 : kScaled);
       Lx = Ly = std::max({W * std::sqrt(f), d + 2 * around, D_outer + 4 * d_eq});
     }
     Lx = std::min(Lx, side), Ly = std::min(Ly, side);
   }
+  if (su.reduce == "width" && su.method == "excavation" && kZoneStep_m * su.steps >= Ly)
+    throw DemError(
+        "--set steps: the zone's last width, " +
+            std::to_string(static_cast<int>(std::lround(1000 * kZoneStep_m * su.steps))) +
+            " mm, is not inside the narrowed box's " +
+            std::to_string(static_cast<int>(std::lround(1000 * Ly))) + " mm",
+        "fewer steps, or more --particles");
   const double H = kBedHeight_m;
   const double wall_top = H + 1.0;
   Run run(props);
