@@ -806,7 +806,7 @@ bool World::body_cut_fits() const {
 }
 
 size_t World::body_parts() const {
-  return body_cut_fits() ? std::min<size_t>(threads_allowed(), 64) : (bodies_.size() + 511) / 512;
+  return body_cut_fits() ? ranges_body_cut_.size() - 1 : (bodies_.size() + 511) / 512;
 }
 
 void World::over_body_parts(const std::function<void(size_t, size_t, size_t)>& f) {
