@@ -327,12 +327,17 @@ TEST(Experiments, ExperimentSettingsAreCheckedBeforeAnythingRuns) {
   EXPECT_EQ(refusal("tunnel", settings({{"axis", std::string("vertical")},
                                         {"reduce", std::string("width")}})),
             "--set reduce: is for axis=horizontal");
-  // The narrowed box is sized from the library, before anything is poured: at --particles 1 it
-  // is 178 mm wide, and twelve 15 mm steps would dig past it.
+  // The reduced box is sized from the library, before anything is poured: at --particles 1 a
+  // narrowed horizontal bed is 178 mm wide, and twelve 15 mm steps would dig past it.
   EXPECT_EQ(refusal("tunnel", settings({{"method", std::string("excavation")},
                                         {"reduce", std::string("width")},
                                         {"steps", 12.0}})),
             "--set steps: the zone's last width, 180 mm, is not inside the narrowed box's 178 mm");
+  // So is a vertical bed's, narrowed around its tunnel to 141 mm: ten steps dug out every clump.
+  EXPECT_EQ(refusal("tunnel", settings({{"method", std::string("excavation")},
+                                        {"axis", std::string("vertical")},
+                                        {"steps", 10.0}})),
+            "--set steps: the zone's last width, 150 mm, is not inside the narrowed box's 141 mm");
   EXPECT_EQ(refusal("fill", settings({{"bed", std::string("layered")}})),
             "--set bed: unknown key 'bed'");
   EXPECT_EQ(refusal("compression", settings({{"lever_ratio", 0.0}})),

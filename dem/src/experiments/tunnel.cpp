@@ -210,13 +210,15 @@ ExperimentResult tunnel(const clumplib::Library& lib, const Properties& props,
     }
     Lx = std::min(Lx, side), Ly = std::min(Ly, side);
   }
-  if (su.reduce == "width" && su.method == "excavation" && kZoneStep_m * su.steps >= Ly)
-    throw DemError(
-        "--set steps: the zone's last width, " +
-            std::to_string(static_cast<int>(std::lround(1000 * kZoneStep_m * su.steps))) +
-            " mm, is not inside the narrowed box's " +
-            std::to_string(static_cast<int>(std::lround(1000 * Ly))) + " mm",
-        "fewer steps, or more --particles");
+  // The excavation zone grows across the box (a horizontal bed's width, both sides of a
+  // vertical one): a reduced box narrower than its last zone would lose every clump to it.
+  const double across_m = horizontal ? Ly : std::min(Lx, Ly);
+  if (su.method == "excavation" && kZoneStep_m * su.steps >= across_m)
+    throw DemError("--set steps: the zone's last width, " +
+                       std::to_string(std::lround(1000 * kZoneStep_m * su.steps)) +
+                       " mm, is not inside the narrowed box's " +
+                       std::to_string(std::lround(1000 * across_m)) + " mm",
+                   "fewer steps, or more --particles");
   const double H = kBedHeight_m;
   const double wall_top = H + 1.0;
   Run run(props);
